@@ -51,7 +51,7 @@ data template_data(const Spec& spec, const std::string& spec_sha256) {
   d.set("prefix", prefix);
   d.set("GUARD", upper_case(prefix) + "_FLC_FLOAT_H");
   d.set("rule_count", std::to_string(spec.rules.size()));
-  const bool min_and = spec.and_operator == AndOperator::kMin;
+  const bool min_and = spec.inference.and_operator == AndOperator::kMin;
   d.set("and_text", min_and ? "min" : "product");
   d.set("uses_min", min_and && spec.inputs.size() > 1);
 

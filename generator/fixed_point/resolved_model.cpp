@@ -296,7 +296,7 @@ ResolvedModel resolve_fixed_point(const Spec& spec, const std::string& spec_sha2
     model.axes.push_back(axis);
   }
 
-  bool exact = spec.and_operator == AndOperator::kProduct;
+  bool exact = spec.inference.and_operator == AndOperator::kProduct;
   for (const InputVariable& input : spec.inputs) exact = exact && is_partition(input);
   std::vector<std::set<std::int32_t>> knot_codes;
   for (size_t i = 0; i < model.axes.size(); ++i) knot_codes.push_back(breakpoint_codes(model.axes[i], spec.inputs[i]));

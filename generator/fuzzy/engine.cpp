@@ -13,7 +13,7 @@ double nan_min(double w, double mu) { return mu != mu ? mu : std::min(w, mu); }
 
 }  // namespace
 
-Engine::Engine(const Spec& spec) : and_operator_(spec.and_operator), default_value_(spec.output.default_value) {
+Engine::Engine(const Spec& spec) : and_operator_(spec.inference.and_operator), default_value_(spec.output.default_value) {
   for (const InputVariable& input : spec.inputs) inputs_.push_back({input.min, input.max, input.terms});
   for (const Rule& rule : spec.rules) rules_.push_back({rule.antecedent, spec.output.terms[rule.consequent].value});
 

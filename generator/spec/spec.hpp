@@ -14,16 +14,32 @@
 
 namespace flcgen {
 
-// A membership-function shape over explicit breakpoints (see docs/spec.md for the formulas).
+// A membership-function shape (see docs/spec.md and fuzzy/membership.hpp for the formulas).
+// The first four are piecewise linear over breakpoints ("points", non-decreasing); the others are
+// smooth and take named parameters, stored in Term::points in the order given here, which is
+// fuzzylite's constructor order (and the order of an .fll file).
 enum class Shape {
   kTriangle,       // points a <= b <= c: 0 outside [a, c], 1 at b, linear in between
   kTrapezoid,      // points a <= b <= c <= d: 1 on [b, c], linear ramps on [a, b] and [c, d]
   kLeftShoulder,   // points a <= b: 1 for x <= a, falls linearly to 0 at b, 0 beyond
   kRightShoulder,  // points a <= b: 0 for x <= a, rises linearly to 1 at b, 1 beyond
+  kGaussian,           // mean, sigma
+  kGaussian2,          // left_mean, left_sigma, right_mean, right_sigma (MATLAB gauss2mf)
+  kBell,               // center, width, slope (MATLAB gbellmf)
+  kSigmoid,            // inflection, slope
+  kSigmoidDifference,  // left, rising, falling, right (MATLAB dsigmf)
+  kSigmoidProduct,     // left, rising, falling, right (MATLAB psigmf)
+  kZShape,             // start, end
+  kSShape,             // start, end
+  kPiShape,            // bottom_left, top_left, top_right, bottom_right
 };
 
 const char* shape_name(Shape shape);
 int shape_point_count(Shape shape);
+// True for the four breakpoint shapes, whose membership is linear between its points.
+bool shape_is_piecewise_linear(Shape shape);
+// The spec keys of a smooth shape's parameters, in storage order (empty for breakpoint shapes).
+std::vector<const char*> shape_parameter_names(Shape shape);
 
 struct Term {
   std::string name;
@@ -32,6 +48,7 @@ struct Term {
   SourceLocation where;
 
   int point_count() const { return shape_point_count(shape); }
+  bool piecewise_linear() const { return shape_is_piecewise_linear(shape); }
 };
 
 // Which physical signal of the simulator an input stands for.
@@ -49,9 +66,16 @@ struct InputVariable {
   int term_index(const std::string& term_name) const;  // -1 when unknown
 };
 
+// What an output term is: a Sugeno constant, a Sugeno linear function of the inputs, or a Mamdani
+// fuzzy set over the output's range.
+enum class OutputKind { kConstant, kLinear, kMamdani };
+const char* output_kind_name(OutputKind kind);
+
 struct OutputTerm {
   std::string name;
-  double value = 0.0;  // Sugeno constant
+  double value = 0.0;  // constant: the value; linear: the intercept
+  std::vector<double> coefficients;  // linear: y = sum_i coefficients[i] * x_i + value, in input order
+  Term set;  // mamdani: the fuzzy set (set.name == name)
   SourceLocation where;
 };
 
@@ -61,6 +85,7 @@ struct OutputVariable {
   double min = 0.0;  // declared range: the fixed-point format and the saturation use it
   double max = 0.0;
   double default_value = 0.0;  // the output when no rule fires
+  OutputKind kind = OutputKind::kConstant;  // every term is of this kind
   std::vector<OutputTerm> terms;
   SourceLocation where;
 
@@ -69,11 +94,43 @@ struct OutputVariable {
 
 enum class AndOperator { kMin, kProduct };
 const char* and_operator_name(AndOperator op);
+enum class OrOperator { kMax, kProbabilistic };  // probabilistic: a + b - ab
+const char* or_operator_name(OrOperator op);
+// Mamdani: how a rule's strength cuts its consequent set, and how the cut sets combine.
+enum class Implication { kMin, kProduct };
+const char* implication_name(Implication op);
+enum class Aggregation { kMax, kSum };  // see docs/spec.md for how `sum` is bounded
+const char* aggregation_name(Aggregation op);
+enum class Defuzzifier {
+  kWeightedAverage,   // Sugeno: sum w z / sum w
+  kWeightedSum,       // Sugeno: sum w z
+  kCentroid,          // Mamdani, sampled at `resolution` points
+  kBisector,
+  kMeanOfMaximum,
+  kSmallestOfMaximum,
+  kLargestOfMaximum,
+};
+const char* defuzzifier_name(Defuzzifier d);
+bool defuzzifier_is_sugeno(Defuzzifier d);
+
+// How rules are evaluated and combined (the spec's `inference:` section).
+struct Inference {
+  AndOperator and_operator = AndOperator::kProduct;
+  OrOperator or_operator = OrOperator::kMax;
+  Implication implication = Implication::kMin;  // Mamdani only
+  Aggregation aggregation = Aggregation::kMax;  // Mamdani only
+  Defuzzifier defuzzifier = Defuzzifier::kWeightedAverage;
+  int resolution = 100;  // Mamdani: samples of the output range (see docs/spec.md for the rule)
+};
+
+enum class Connective { kAnd, kOr };
 
 // One rule: for each input a term index, or kAnyTerm when the rule does not test that input.
+// Its antecedents are joined by one connective (and / or); its weight is always 1.
 struct Rule {
   static constexpr int kAnyTerm = -1;
   std::vector<int> antecedent;
+  Connective connective = Connective::kAnd;
   int consequent = 0;  // index into OutputVariable::terms
   SourceLocation where;
 };
@@ -135,7 +192,7 @@ struct Spec {
   std::string description;
   std::vector<InputVariable> inputs;
   OutputVariable output;
-  AndOperator and_operator = AndOperator::kProduct;
+  Inference inference;
   std::vector<Rule> rules;
   HeadingErrorSign heading_error_sign = HeadingErrorSign::kRobotMinusTarget;
   OmegaSign omega_sign = OmegaSign::kCounterclockwisePositive;
@@ -148,6 +205,7 @@ struct Spec {
   // Index of the input with the given role, or -1.
   int input_with_role(InputRole role) const;
   int input_with_name(const std::string& name) const;
+  bool is_mamdani() const { return output.kind == OutputKind::kMamdani; }
 };
 
 }  // namespace flcgen

@@ -395,7 +395,7 @@ Spec load_spec(const std::string& path) {
   if (auto inference = reader.optional("inference")) {
     const MapReader inference_reader(*inference, {"and", "defuzzification"});
     if (auto op = inference_reader.optional("and"))
-      spec.and_operator = op->as_choice({"min", "product"}) == "min" ? AndOperator::kMin : AndOperator::kProduct;
+      spec.inference.and_operator = op->as_choice({"min", "product"}) == "min" ? AndOperator::kMin : AndOperator::kProduct;
     if (auto defuzz = inference_reader.optional("defuzzification")) defuzz->as_choice({"weighted_average"});
   }
 

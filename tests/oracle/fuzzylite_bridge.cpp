@@ -35,6 +35,15 @@ std::unique_ptr<fl::Term> make_fuzzylite_term(const Term& term, double input_min
       // 0 below a, 1 on [a, max]: the trapezoid's flat top is closed at a, as flcgen's x >= b.
       if (p[0] == p[1]) return std::make_unique<fl::Trapezoid>(name, p[0], p[0], input_max, input_max);
       return std::make_unique<fl::Ramp>(name, p[0], p[1]);
+    case Shape::kGaussian: return std::make_unique<fl::Gaussian>(name, p[0], p[1]);
+    case Shape::kGaussian2: return std::make_unique<fl::GaussianProduct>(name, p[0], p[1], p[2], p[3]);
+    case Shape::kBell: return std::make_unique<fl::Bell>(name, p[0], p[1], p[2]);
+    case Shape::kSigmoid: return std::make_unique<fl::Sigmoid>(name, p[0], p[1]);
+    case Shape::kSigmoidDifference: return std::make_unique<fl::SigmoidDifference>(name, p[0], p[1], p[2], p[3]);
+    case Shape::kSigmoidProduct: return std::make_unique<fl::SigmoidProduct>(name, p[0], p[1], p[2], p[3]);
+    case Shape::kZShape: return std::make_unique<fl::ZShape>(name, p[0], p[1]);
+    case Shape::kSShape: return std::make_unique<fl::SShape>(name, p[0], p[1]);
+    case Shape::kPiShape: return std::make_unique<fl::PiShape>(name, p[0], p[1], p[2], p[3]);
   }
   throw std::invalid_argument("fuzzylite bridge: unknown shape of term '" + term.name + "'");
 }
@@ -73,7 +82,7 @@ FuzzyliteController::FuzzyliteController(const Spec& spec) : engine_(std::make_u
   engine_->addOutputVariable(output.release());
 
   auto rules = std::make_unique<fl::RuleBlock>("rules");
-  if (spec.and_operator == AndOperator::kProduct)
+  if (spec.inference.and_operator == AndOperator::kProduct)
     rules->setConjunction(new fl::AlgebraicProduct);
   else
     rules->setConjunction(new fl::Minimum);

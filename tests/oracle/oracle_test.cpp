@@ -114,7 +114,7 @@ std::vector<double> firing_strengths(const Spec& spec, const double* x) {
       if (rule.antecedent[i] == Rule::kAnyTerm) continue;
       const InputVariable& input = spec.inputs[i];
       const double mu = membership(input.terms[static_cast<size_t>(rule.antecedent[i])], clamped(input, x[i]));
-      w = spec.and_operator == AndOperator::kProduct ? w * mu : std::min(w, mu);
+      w = spec.inference.and_operator == AndOperator::kProduct ? w * mu : std::min(w, mu);
     }
     strengths.push_back(w);
   }
