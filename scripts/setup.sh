@@ -10,6 +10,8 @@ packages=(
   gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi
   qemu-system-arm libunicorn-dev
   nlohmann-json3-dev libssl-dev gnuplot-nox cppcheck
+  octave octave-fuzzy-logic-toolkit
+  verilator iverilog yosys nextpnr-ice40 fpga-icestorm
 )
 
 missing=()

@@ -99,7 +99,7 @@ const char* or_operator_name(OrOperator op);
 // Mamdani: how a rule's strength cuts its consequent set, and how the cut sets combine.
 enum class Implication { kMin, kProduct };
 const char* implication_name(Implication op);
-enum class Aggregation { kMax, kSum };  // see docs/spec.md for how `sum` is bounded
+enum class Aggregation { kMax, kSum };  // sum: unbounded, as MATLAB's and fuzzylite's UnboundedSum
 const char* aggregation_name(Aggregation op);
 enum class Defuzzifier {
   kWeightedAverage,   // Sugeno: sum w z / sum w
@@ -120,7 +120,11 @@ struct Inference {
   Implication implication = Implication::kMin;  // Mamdani only
   Aggregation aggregation = Aggregation::kMax;  // Mamdani only
   Defuzzifier defuzzifier = Defuzzifier::kWeightedAverage;
-  int resolution = 100;  // Mamdani: samples of the output range (see docs/spec.md for the rule)
+  int resolution = 100;  // Mamdani: samples of the output range
+  // Where the `resolution` samples sit on [min, max]: at the midpoints of equal cells
+  // (fuzzylite: min + (i + 0.5) dx, dx = (max - min) / resolution) or on a grid that includes both
+  // ends (MATLAB and Octave: linspace(min, max, resolution)).
+  enum class Sampling { kMidpoint, kEndpoints } sampling = Sampling::kMidpoint;
 };
 
 enum class Connective { kAnd, kOr };
