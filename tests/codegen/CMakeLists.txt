@@ -1,1 +1,1 @@
-flcgen_add_test(codegen_test SOURCES codegen_test.cpp)
+flcgen_add_test(codegen_test SOURCES codegen_test.cpp input_count_test.cpp)
