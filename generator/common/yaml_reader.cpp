@@ -35,7 +35,8 @@ size_t edit_distance(const std::string& a, const std::string& b) {
   return d[a.size()][b.size()];
 }
 
-std::string join(std::initializer_list<const char*> words) {
+template <typename Words>
+std::string join(const Words& words) {
   std::string out;
   for (const char* w : words) {
     if (!out.empty()) out += ", ";
@@ -186,7 +187,10 @@ std::vector<std::pair<YamlValue, YamlValue>> named_entries(const YamlValue& valu
   return out;
 }
 
-MapReader::MapReader(const YamlValue& value, std::initializer_list<const char*> allowed_keys) : value_(value) {
+MapReader::MapReader(const YamlValue& value, std::initializer_list<const char*> allowed_keys)
+    : MapReader(value, std::vector<const char*>(allowed_keys)) {}
+
+MapReader::MapReader(const YamlValue& value, const std::vector<const char*>& allowed_keys) : value_(value) {
   for (const auto& [key, item] : named_entries(value)) {
     const std::string name = key.as_string();
     const bool known = std::any_of(allowed_keys.begin(), allowed_keys.end(),

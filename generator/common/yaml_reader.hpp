@@ -60,6 +60,8 @@ class MapReader {
  public:
   // Checks that value is a mapping whose keys are unique and all in allowed_keys.
   MapReader(const YamlValue& value, std::initializer_list<const char*> allowed_keys);
+  // The same, for a set of keys that depends on another key (a term's keys depend on its shape).
+  MapReader(const YamlValue& value, const std::vector<const char*>& allowed_keys);
 
   bool has(const char* key) const;
   std::optional<YamlValue> optional(const char* key) const;

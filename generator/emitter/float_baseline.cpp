@@ -150,7 +150,28 @@ std::string float_literal(double value) {
   return text + "f";
 }
 
+std::string float_baseline_unsupported(const Spec& spec) {
+  if (spec.output.kind != OutputKind::kConstant)
+    return std::string("output '") + spec.output.name + "' is of type " + output_kind_name(spec.output.kind) +
+           " (the float baseline writes constant consequents only)";
+  if (spec.inference.defuzzifier != Defuzzifier::kWeightedAverage)
+    return std::string("defuzzification ") + defuzzifier_name(spec.inference.defuzzifier) +
+           " (the float baseline writes the weighted average only)";
+  for (const InputVariable& input : spec.inputs)
+    for (const Term& term : input.terms)
+      if (!term.piecewise_linear())
+        return "term '" + term.name + "' of input '" + input.name + "' is a " + shape_name(term.shape) +
+               " (the float baseline writes triangles, trapezoids and shoulders only)";
+  for (const Rule& rule : spec.rules)
+    if (rule.connective == Connective::kOr)
+      return "the rule at line " + std::to_string(rule.where.line) + " is an if_any (OR) rule (the float baseline "
+             "writes AND rules only)";
+  return "";
+}
+
 std::vector<GeneratedFile> emit_float_baseline(const Spec& spec, const std::string& spec_sha256) {
+  const std::string unsupported = float_baseline_unsupported(spec);
+  if (!unsupported.empty()) throw std::invalid_argument("float baseline: " + unsupported);
   data values = template_data(spec, spec_sha256);
   values.set("header", true);
   const std::string header = render_template("flc_float.c", values);

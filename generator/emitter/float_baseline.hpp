@@ -21,7 +21,13 @@
 
 namespace flcgen {
 
-// spec_sha256 goes into the banner, as for emit_c_sources.
+// Why the float baseline cannot express a spec, or "" when it can: it covers Sugeno controllers
+// with constant consequents, the weighted average, AND rules and piecewise-linear terms (smooth
+// shapes, linear or Mamdani outputs, weighted_sum and OR rules are not written in float C).
+std::string float_baseline_unsupported(const Spec& spec);
+
+// spec_sha256 goes into the banner, as for emit_c_sources. Throws std::invalid_argument with
+// float_baseline_unsupported's reason for a spec it cannot express.
 std::vector<GeneratedFile> emit_float_baseline(const Spec& spec, const std::string& spec_sha256);
 
 // The C spelling of a float constant: the shortest decimal that reads back as the same float,

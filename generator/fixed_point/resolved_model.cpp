@@ -50,11 +50,23 @@ constexpr size_t kMaxBins = 4096;  // bytes of one axis's cell map
 
 std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
-// Every distinct quantized breakpoint and both range limits.
+// Where a term's membership has a kink or a jump in curvature: the breakpoints of a
+// piecewise-linear term, the knots of a quadratic spline (z, s, pi: start, middle, end). The other
+// smooth shapes have none; their Term::points are parameters (a sigma is no place on the axis).
+std::vector<double> term_knots(const Term& term) {
+  const auto& p = term.points;
+  if (term.piecewise_linear()) return std::vector<double>(p.begin(), p.begin() + term.point_count());
+  if (term.shape == Shape::kZShape || term.shape == Shape::kSShape) return {p[0], 0.5 * (p[0] + p[1]), p[1]};
+  if (term.shape == Shape::kPiShape) return {p[0], 0.5 * (p[0] + p[1]), p[1], p[2], 0.5 * (p[2] + p[3]), p[3]};
+  return {};
+}
+
+// Every distinct quantized breakpoint (term_knots) inside the range, and both range limits.
 std::set<std::int32_t> breakpoint_codes(const FixedAxis& axis, const InputVariable& input) {
   std::set<std::int32_t> codes = {axis.min_code, axis.max_code};
   for (const Term& term : input.terms)
-    for (int k = 0; k < term.point_count(); ++k) codes.insert(to_code(term.points[k], axis.format));
+    for (double knot : term_knots(term))
+      if (knot >= input.min && knot <= input.max) codes.insert(to_code(knot, axis.format));
   return codes;
 }
 
@@ -109,10 +121,13 @@ void make_uniform_axis(FixedAxis& axis, int cell_shift, const SourceLocation& wh
   for (std::int32_t k = 0; k <= cells; ++k) axis.knots.push_back(axis.min_code + (k << cell_shift));
 }
 
+// Piecewise-linear terms whose degrees sum to 1 everywhere on the range.
 bool is_partition(const InputVariable& input) {
   std::set<double> probes = {input.min, input.max};
-  for (const Term& term : input.terms)
+  for (const Term& term : input.terms) {
+    if (!term.piecewise_linear()) return false;
     for (int k = 0; k < term.point_count(); ++k) probes.insert(term.points[k]);
+  }
   std::vector<double> points(probes.begin(), probes.end());
   const size_t edges = points.size();
   for (size_t i = 0; i + 1 < edges; ++i) points.push_back(0.5 * (points[i] + points[i + 1]));
@@ -289,14 +304,21 @@ ResolvedModel resolve_fixed_point(const Spec& spec, const std::string& spec_sha2
     InputVariable& q = model.quantized_spec.inputs[i];
     q.min = from_code(axis.min_code, axis.format);
     q.max = from_code(axis.max_code, axis.format);
+    // A breakpoint beyond the range (allowed, see check_term) is no knot and keeps its value:
+    // moving it onto the range limit would change the slope the term has inside the range.
     for (Term& term : q.terms)
-      for (int k = 0; k < term.point_count(); ++k)
-        term.points[static_cast<size_t>(k)] = std::clamp(from_code(to_code(term.points[k], axis.format), axis.format), q.min, q.max);
+      for (int k = 0; k < (term.piecewise_linear() ? term.point_count() : 0); ++k) {
+        double& point = term.points[static_cast<size_t>(k)];
+        if (point >= input.min && point <= input.max)
+          point = std::clamp(from_code(to_code(point, axis.format), axis.format), q.min, q.max);
+      }
     axis.fraction_bits = i == 0 && spec.inputs.size() > 1 ? 17 : 16;
     model.axes.push_back(axis);
   }
 
-  bool exact = spec.inference.and_operator == AndOperator::kProduct;
+  // Multilinear between the breakpoints: constant consequents, product AND rules, partitions.
+  bool exact = spec.inference.and_operator == AndOperator::kProduct && spec.output.kind == OutputKind::kConstant;
+  for (const Rule& rule : spec.rules) exact = exact && rule.connective == Connective::kAnd;
   for (const InputVariable& input : spec.inputs) exact = exact && is_partition(input);
   std::vector<std::set<std::int32_t>> knot_codes;
   for (size_t i = 0; i < model.axes.size(); ++i) knot_codes.push_back(breakpoint_codes(model.axes[i], spec.inputs[i]));

@@ -21,11 +21,19 @@ LintFinding spec_wide(LintFinding::Severity severity, const Spec& spec, std::str
 }
 
 // Points that stand for every region of one input where the set of active terms is constant:
-// each breakpoint, and the midpoint of each gap between neighbouring breakpoints.
+// each breakpoint, and the midpoint of each gap between neighbouring breakpoints. A smooth term
+// contributes the ends of its support instead (its parameters are no breakpoints).
 std::vector<double> probe_points(const InputVariable& input) {
   std::set<double> edges = {input.min, input.max};
-  for (const Term& term : input.terms)
-    for (int k = 0; k < term.point_count(); ++k) edges.insert(term.points[k]);
+  for (const Term& term : input.terms) {
+    if (term.piecewise_linear()) {
+      for (int k = 0; k < term.point_count(); ++k) edges.insert(term.points[k]);
+      continue;
+    }
+    const Support s = support(term, input.min, input.max);
+    for (double edge : {s.lo, s.hi})
+      if (edge >= input.min && edge <= input.max) edges.insert(edge);
+  }
   std::vector<double> points(edges.begin(), edges.end());
   std::vector<double> probes;
   for (size_t i = 0; i < points.size(); ++i) {
@@ -91,6 +99,35 @@ std::string rule_text(const Spec& spec, const Rule& rule) {
 
 int sign(double v) { return (v > 0) - (v < 0); }
 
+// The centroid of a membership function over [lo, hi], at 1000 midpoints (NaN when it is 0 there).
+double sampled_centroid(const Term& term, double lo, double hi) {
+  constexpr int kSamples = 1000;
+  double moment = 0.0, area = 0.0;
+  for (int i = 0; i < kSamples; ++i) {
+    const double x = lo + (i + 0.5) * (hi - lo) / kSamples;
+    const double mu = membership(term, x);
+    moment += mu * x;
+    area += mu;
+  }
+  return moment / area;
+}
+
+// Where a term lies along its input, to order the terms: the middle of its breakpoints, or for a
+// smooth term its centroid over the input's range.
+double term_center(const Term& term, const InputVariable& input) {
+  if (term.piecewise_linear()) return 0.5 * (term.points[0] + term.points[term.point_count() - 1]);
+  return sampled_centroid(term, input.min, input.max);
+}
+
+// The number the monotonicity lint compares for each output term: the constant, or a Mamdani
+// set's centroid over the output's range.
+std::vector<double> output_term_values(const Spec& spec) {
+  std::vector<double> values;
+  for (const OutputTerm& term : spec.output.terms)
+    values.push_back(spec.is_mamdani() ? sampled_centroid(term.set, spec.output.min, spec.output.max) : term.value);
+  return values;
+}
+
 // Longest subsequence of values that is non-decreasing (direction +1) or non-increasing (-1);
 // returns which positions it keeps (O(n^2): rule lines are short).
 std::vector<bool> longest_monotone(const std::vector<double>& values, int direction) {
@@ -111,7 +148,15 @@ std::vector<bool> longest_monotone(const std::vector<double>& values, int direct
 // Lines of the rule grid along each input axis (the other inputs' terms fixed). A cell is flagged
 // when it is the odd one out of its line: the rest of the line is monotone without it, or every
 // other cell of the line turns the other way (output of the opposite sign).
+// Linear outputs have no one value per term, and OR rules are no cells of the grid: neither is
+// checked.
 void lint_monotonicity(const Spec& spec, std::vector<LintFinding>& findings) {
+  if (spec.output.kind == OutputKind::kLinear) return;
+  for (const Rule& rule : spec.rules)
+    if (rule.connective == Connective::kOr &&
+        std::count_if(rule.antecedent.begin(), rule.antecedent.end(), [](int t) { return t != Rule::kAnyTerm; }) > 1)
+      return;
+  const std::vector<double> term_value = output_term_values(spec);
   const size_t n = spec.inputs.size();
   std::map<std::vector<int>, const Rule*> grid;
   size_t combinations = 1;
@@ -127,10 +172,9 @@ void lint_monotonicity(const Spec& spec, std::vector<LintFinding>& findings) {
   for (size_t i = 0; i < n; ++i) {
     const auto& terms = spec.inputs[i].terms;
     for (size_t t = 0; t < terms.size(); ++t) order[i].push_back(static_cast<int>(t));
-    const auto center = [&](int t) {
-      const Term& term = terms[t];
-      return 0.5 * (term.points[0] + term.points[term.point_count() - 1]);
-    };
+    std::vector<double> centers;
+    for (const Term& term : terms) centers.push_back(term_center(term, spec.inputs[i]));
+    const auto center = [&](int t) { return centers[static_cast<size_t>(t)]; };
     std::stable_sort(order[i].begin(), order[i].end(), [&](int a, int b) { return center(a) < center(b); });
   }
 
@@ -144,7 +188,7 @@ void lint_monotonicity(const Spec& spec, std::vector<LintFinding>& findings) {
         std::vector<int> key = fixed;
         key[axis] = t;
         const Rule* rule = grid.at(key);
-        line.push_back({rule, spec.output.terms[rule->consequent].value});
+        line.push_back({rule, term_value[static_cast<size_t>(rule->consequent)]});
       }
       std::string where_line;
       for (size_t i = 0; i < n; ++i)
@@ -187,7 +231,8 @@ void lint_monotonicity(const Spec& spec, std::vector<LintFinding>& findings) {
   for (const Rule& rule : spec.rules) {
     auto found = reasons.find(&rule);
     if (found == reasons.end()) continue;
-    std::string message = rule_text(spec, rule) + " (" + format_number(spec.output.terms[rule.consequent].value) +
+    std::string message = rule_text(spec, rule) + " (" +
+                          (spec.is_mamdani() ? "centroid " : "") + format_number(term_value[rule.consequent]) +
                           ") breaks the monotone pattern of the rule table: ";
     for (size_t k = 0; k < found->second.size(); ++k) message += (k ? "; " : "") + found->second[k];
     findings.push_back({LintFinding::Severity::kWarning, rule.where, message});

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "common/number_format.hpp"
 #include "common/yaml_reader.hpp"
+#include "fuzzy/membership.hpp"
 #include "spec/fixed_point_section.hpp"
 #include "spec/tuning_section.hpp"
 
@@ -29,12 +31,19 @@ std::string names_of(const std::vector<T>& items) {
   return out;
 }
 
+constexpr Shape kShapes[] = {Shape::kTriangle,      Shape::kTrapezoid,         Shape::kLeftShoulder,
+                             Shape::kRightShoulder, Shape::kGaussian,          Shape::kGaussian2,
+                             Shape::kBell,          Shape::kSigmoid,           Shape::kSigmoidDifference,
+                             Shape::kSigmoidProduct, Shape::kZShape,           Shape::kSShape,
+                             Shape::kPiShape};
+
 Shape parse_shape(const YamlValue& value) {
-  const std::string name = value.as_choice({"triangle", "trapezoid", "left_shoulder", "right_shoulder"});
-  if (name == "triangle") return Shape::kTriangle;
-  if (name == "trapezoid") return Shape::kTrapezoid;
-  if (name == "left_shoulder") return Shape::kLeftShoulder;
-  return Shape::kRightShoulder;
+  const std::string name =
+      value.as_choice({"triangle", "trapezoid", "left_shoulder", "right_shoulder", "gaussian", "gaussian2", "bell",
+                       "sigmoid", "sigmoid_difference", "sigmoid_product", "z_shape", "s_shape", "pi_shape"});
+  for (Shape shape : kShapes)
+    if (name == shape_name(shape)) return shape;
+  value.fail("unknown shape '" + name + "'");
 }
 
 // `partition: {names: [...], peaks: [...]}`: neighbouring triangles that sum to one, with
@@ -84,19 +93,80 @@ std::vector<Term> expand_partition(const YamlValue& value, const InputVariable& 
   return terms;
 }
 
+// What is wrong with a smooth term's parameters, or nothing: the index of the offending parameter
+// and what was expected of it.
+struct ParameterProblem {
+  int index = -1;
+  std::string message;
+};
+
+ParameterProblem smooth_parameter_problem(const Term& term) {
+  const auto& p = term.points;
+  const auto positive = [&](int k) -> ParameterProblem {
+    if (p[k] > 0.0) return {};
+    return {k, std::string("expected ") + shape_parameter_names(term.shape)[k] + " > 0, got " + format_number(p[k])};
+  };
+  switch (term.shape) {
+    case Shape::kGaussian: return positive(1);
+    case Shape::kGaussian2: {
+      const ParameterProblem left = positive(1);
+      return left.index >= 0 ? left : positive(3);
+    }
+    case Shape::kBell:
+      if (p[1] == 0.0) return {1, "expected a non-zero width, got 0"};
+      return {};
+    case Shape::kZShape:
+    case Shape::kSShape:
+      if (!(p[0] < p[1]))
+        return {1, "expected end > start, got start " + format_number(p[0]) + " and end " + format_number(p[1])};
+      return {};
+    case Shape::kPiShape:
+      if (!(p[0] < p[1] && p[1] <= p[2] && p[2] < p[3])) {
+        const int k = !(p[0] < p[1]) ? 1 : !(p[1] <= p[2]) ? 2 : 3;
+        return {k, "expected bottom_left < top_left <= top_right < bottom_right, got " +
+                       list_of({p[0], p[1], p[2], p[3]})};
+      }
+      return {};
+    default: return {};
+  }
+}
+
+// A term: `{name, shape, points: [...]}` for the breakpoint shapes, `{name, shape, <parameters>}`
+// for the smooth ones (the keys of shape_parameter_names). Used for input terms and Mamdani sets.
 Term parse_term(const YamlValue& value) {
-  const MapReader reader(value, {"name", "shape", "points"});
+  std::optional<Shape> shape;
+  if (value.is_map() && value.node()["shape"])
+    shape = parse_shape(YamlValue(value.node()["shape"], value.file(),
+                                  value.context().empty() ? "shape" : value.context() + ".shape"));
+  std::vector<const char*> keys = {"name", "shape"};
+  const std::vector<const char*> parameters = shape ? shape_parameter_names(*shape) : std::vector<const char*>();
+  if (!shape || shape_is_piecewise_linear(*shape))
+    keys.push_back("points");
+  else
+    keys.insert(keys.end(), parameters.begin(), parameters.end());
+  const MapReader reader(value, keys);
   Term term;
   const YamlValue name = reader.required("name");
   term.name = name.as_identifier();
   term.where = name.where();
-  term.shape = parse_shape(reader.required("shape"));
-  const YamlValue points_value = reader.required("points");
-  const std::vector<YamlValue> points = points_value.items();
-  if (static_cast<int>(points.size()) != term.point_count())
-    points_value.fail("expected " + std::to_string(term.point_count()) + " points for a " + shape_name(term.shape) +
-                      ", got " + std::to_string(points.size()));
-  for (int i = 0; i < term.point_count(); ++i) term.points[i] = points[i].as_number();
+  reader.required("shape");  // reports a missing shape
+  term.shape = *shape;
+  if (term.piecewise_linear()) {
+    const YamlValue points_value = reader.required("points");
+    const std::vector<YamlValue> points = points_value.items();
+    if (static_cast<int>(points.size()) != term.point_count())
+      points_value.fail("expected " + std::to_string(term.point_count()) + " points for a " + shape_name(term.shape) +
+                        ", got " + std::to_string(points.size()));
+    for (int i = 0; i < term.point_count(); ++i) term.points[i] = points[i].as_number();
+    return term;
+  }
+  std::vector<YamlValue> values;
+  for (size_t k = 0; k < parameters.size(); ++k) {
+    values.push_back(reader.required(parameters[k]));
+    term.points[k] = values.back().as_number();
+  }
+  const ParameterProblem problem = smooth_parameter_problem(term);
+  if (problem.index >= 0) values[static_cast<size_t>(problem.index)].fail(problem.message);
   return term;
 }
 
@@ -133,14 +203,71 @@ InputVariable parse_input(const YamlValue& item) {
   return input;
 }
 
-OutputVariable parse_output(const YamlValue& value) {
+// The output terms of `type: constant`: a mapping from term name to constant.
+void parse_constant_terms(const YamlValue& terms, OutputVariable& output, const std::string& range_text) {
+  for (const auto& [key, constant] : named_entries(terms)) {
+    OutputTerm term;
+    term.name = key.as_identifier();
+    term.where = key.where();
+    term.value = constant.as_number();
+    if (term.value < output.min || term.value > output.max)
+      constant.fail("constant " + format_number(term.value) + " is outside the output's range " + range_text);
+    output.terms.push_back(term);
+  }
+}
+
+// `type: linear`: `- {name: A, coefficients: {input: c, ...}, constant: c0}`, a coefficient for
+// every input (0 for an input the term does not depend on), so a file says what it means.
+void parse_linear_terms(const YamlValue& terms, OutputVariable& output, const std::vector<InputVariable>& inputs) {
+  for (const YamlValue& item : terms.items()) {
+    const MapReader reader(item, {"name", "coefficients", "constant"});
+    OutputTerm term;
+    const YamlValue name = reader.required("name");
+    term.name = name.as_identifier();
+    term.where = name.where();
+    const YamlValue coefficients = reader.required("coefficients");
+    term.coefficients.assign(inputs.size(), 0.0);
+    std::vector<bool> given(inputs.size(), false);
+    for (const auto& [input_name, coefficient] : named_entries(coefficients)) {
+      const std::string key = input_name.as_string();
+      size_t i = 0;
+      while (i < inputs.size() && inputs[i].name != key) ++i;
+      if (i == inputs.size())
+        input_name.fail("unknown input " + quoted(key) + "; expected one of " + names_of(inputs));
+      term.coefficients[i] = coefficient.as_number();
+      given[i] = true;
+    }
+    for (size_t i = 0; i < inputs.size(); ++i)
+      if (!given[i])
+        coefficients.fail("missing the coefficient of input " + quoted(inputs[i].name) +
+                          "; every input needs one (write 0 for an input the term does not use)");
+    term.value = reader.required("constant").as_number();
+    output.terms.push_back(term);
+  }
+}
+
+// `type: mamdani`: a list of fuzzy sets over the output's range, in the input terms' syntax.
+void parse_mamdani_terms(const YamlValue& terms, OutputVariable& output) {
+  for (const YamlValue& item : terms.items()) {
+    OutputTerm term;
+    term.set = parse_term(item);
+    term.name = term.set.name;
+    term.where = term.set.where;
+    output.terms.push_back(term);
+  }
+}
+
+OutputVariable parse_output(const YamlValue& value, const std::vector<InputVariable>& inputs) {
   const MapReader reader(value, {"name", "unit", "type", "range", "default", "terms"});
   OutputVariable output;
   output.where = value.where();
   output.name = reader.required("name").as_identifier();
   const std::string context = "output " + quoted(output.name);
   if (auto unit = reader.optional("unit")) output.unit = unit->as_string();
-  if (auto type = reader.optional("type")) type->renamed(context + ".type").as_choice({"constant"});
+  if (auto type = reader.optional("type")) {
+    const std::string kind = type->renamed(context + ".type").as_choice({"constant", "linear", "mamdani"});
+    output.kind = kind == "constant" ? OutputKind::kConstant : kind == "linear" ? OutputKind::kLinear : OutputKind::kMamdani;
+  }
   std::tie(output.min, output.max) = reader.required("range").renamed(context + ".range").range();
   const std::string range_text = "[" + format_number(output.min) + ", " + format_number(output.max) + "]";
   if (auto fallback = reader.optional("default")) {
@@ -153,16 +280,31 @@ OutputVariable parse_output(const YamlValue& value) {
                                 "range " + range_text + ")");
   }
   const YamlValue terms = reader.required("terms").renamed(context + ".terms");
-  for (const auto& [key, constant] : named_entries(terms)) {
-    OutputTerm term;
-    term.name = key.as_identifier();
-    term.where = key.where();
-    term.value = constant.as_number();
-    if (term.value < output.min || term.value > output.max)
-      constant.fail("constant " + format_number(term.value) + " is outside the output's range " + range_text);
-    output.terms.push_back(term);
+  switch (output.kind) {
+    case OutputKind::kConstant:
+      if (terms.is_sequence())
+        terms.fail("expected a mapping of term name to constant for a constant output, got a list "
+                   "(a list of terms is for 'type: linear' or 'type: mamdani')");
+      parse_constant_terms(terms, output, range_text);
+      break;
+    case OutputKind::kLinear:
+    case OutputKind::kMamdani:
+      if (terms.is_map())
+        terms.fail(std::string("expected a list of terms for a ") + output_kind_name(output.kind) +
+                   " output, got a mapping (a mapping of term name to constant is for 'type: constant')");
+      if (output.kind == OutputKind::kLinear)
+        parse_linear_terms(terms, output, inputs);
+      else
+        parse_mamdani_terms(terms, output);
+      break;
   }
   if (output.terms.empty()) terms.fail("expected at least one term");
+  for (size_t i = 0; i < output.terms.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (output.terms[j].name == output.terms[i].name)
+        throw SpecError(output.terms[i].where, "duplicate term name " + quoted(output.terms[i].name) + " in output " +
+                                                   quoted(output.name) + " (first at line " +
+                                                   std::to_string(output.terms[j].where.line) + ")");
   return output;
 }
 
@@ -247,15 +389,21 @@ std::vector<Rule> parse_rule_matrix(const Spec& spec, const YamlValue& value) {
   return rules;
 }
 
-// `list:` rules, `- if: {input: term, ...}` / `then: term`; an input left out is not tested.
+// `list:` rules, `- if: {input: term, ...}` (all tests hold: `inference.and`) or `- if_any:
+// {...}` (any test holds: `inference.or`), then `then: term`; an input left out is not tested.
 std::vector<Rule> parse_rule_list(const Spec& spec, const YamlValue& value) {
   std::vector<Rule> rules;
+  std::vector<size_t> test_counts;
   for (const YamlValue& item : value.items()) {
-    const MapReader reader(item, {"if", "then"});
+    const MapReader reader(item, {"if", "if_any", "then"});
     Rule rule;
     rule.where = item.where();
     rule.antecedent.assign(spec.inputs.size(), Rule::kAnyTerm);
-    const YamlValue condition = reader.required("if");
+    if (reader.has("if") == reader.has("if_any"))
+      item.fail(std::string("expected exactly one of 'if' (all tests hold) or 'if_any' (any test holds), got ") +
+                (reader.has("if") ? "both" : "neither"));
+    rule.connective = reader.has("if") ? Connective::kAnd : Connective::kOr;
+    const YamlValue condition = reader.required(rule.connective == Connective::kAnd ? "if" : "if_any");
     const auto tests = named_entries(condition);
     if (tests.empty()) condition.fail("expected at least one 'input: term' test");
     for (const auto& [input_name, term_name] : tests) {
@@ -263,10 +411,13 @@ std::vector<Rule> parse_rule_list(const Spec& spec, const YamlValue& value) {
       rule.antecedent[input] = find_input_term(spec.inputs[input], term_name);
     }
     rule.consequent = find_output_term(spec.output, reader.required("then"));
-    for (const Rule& earlier : rules)
-      if (earlier.antecedent == rule.antecedent)
-        item.fail("rule repeats the condition of the rule at line " + std::to_string(earlier.where.line));
+    // With one test `if` and `if_any` mean the same.
+    for (size_t r = 0; r < rules.size(); ++r)
+      if (rules[r].antecedent == rule.antecedent &&
+          (rules[r].connective == rule.connective || (tests.size() == 1 && test_counts[r] == 1)))
+        item.fail("rule repeats the condition of the rule at line " + std::to_string(rules[r].where.line));
     rules.push_back(rule);
+    test_counts.push_back(tests.size());
   }
   if (rules.empty()) value.fail("expected at least one rule");
   return rules;
@@ -332,16 +483,84 @@ const char* role_name(InputRole role) {
   return "?";
 }
 
-void check_term(const InputVariable& input, const Term& term) {
+// `inference:`. The Mamdani keys (implication, aggregation, resolution, sampling) are errors in a
+// Sugeno spec, and each output kind has its own defuzzifiers.
+Inference parse_inference(const YamlValue& value, const OutputVariable& output) {
+  const MapReader reader(value, {"and", "or", "implication", "aggregation", "defuzzification", "resolution", "sampling"});
+  const bool mamdani = output.kind == OutputKind::kMamdani;
+  const auto mamdani_only = [&](const char* key) -> std::optional<YamlValue> {
+    std::optional<YamlValue> v = reader.optional(key);
+    if (v && !mamdani)
+      v->fail(std::string("only a Mamdani controller has '") + key + "' (output " + quoted(output.name) +
+              " is of type " + output_kind_name(output.kind) + ")");
+    return v;
+  };
+  Inference inference;
+  inference.defuzzifier = mamdani ? Defuzzifier::kCentroid : Defuzzifier::kWeightedAverage;
+  if (auto op = reader.optional("and"))
+    inference.and_operator = op->as_choice({"min", "product"}) == "min" ? AndOperator::kMin : AndOperator::kProduct;
+  if (auto op = reader.optional("or"))
+    inference.or_operator = op->as_choice({"max", "probabilistic"}) == "max" ? OrOperator::kMax : OrOperator::kProbabilistic;
+  if (auto op = mamdani_only("implication"))
+    inference.implication = op->as_choice({"min", "product"}) == "min" ? Implication::kMin : Implication::kProduct;
+  if (auto op = mamdani_only("aggregation"))
+    inference.aggregation = op->as_choice({"max", "sum"}) == "max" ? Aggregation::kMax : Aggregation::kSum;
+  if (auto defuzz = reader.optional("defuzzification")) {
+    const std::string name = defuzz->as_string();
+    bool found = false;
+    for (Defuzzifier d : {Defuzzifier::kWeightedAverage, Defuzzifier::kWeightedSum, Defuzzifier::kCentroid,
+                          Defuzzifier::kBisector, Defuzzifier::kMeanOfMaximum, Defuzzifier::kSmallestOfMaximum,
+                          Defuzzifier::kLargestOfMaximum}) {
+      if (name != defuzzifier_name(d)) continue;
+      if (defuzzifier_is_sugeno(d) == mamdani)
+        defuzz->fail("'" + name + "' is a " + (mamdani ? "Sugeno" : "Mamdani") + " defuzzifier, and output " +
+                     quoted(output.name) + " is of type " + output_kind_name(output.kind) + "; expected one of " +
+                     (mamdani ? "centroid, bisector, mean_of_maximum, smallest_of_maximum, largest_of_maximum"
+                              : "weighted_average, weighted_sum"));
+      inference.defuzzifier = d;
+      found = true;
+    }
+    if (!found) {
+      if (mamdani)
+        defuzz->as_choice({"centroid", "bisector", "mean_of_maximum", "smallest_of_maximum", "largest_of_maximum"});
+      else
+        defuzz->as_choice({"weighted_average", "weighted_sum"});
+    }
+  }
+  if (auto resolution = mamdani_only("resolution")) {
+    inference.resolution = resolution->as_integer();
+    if (inference.resolution < 2 || inference.resolution > 1'000'000)
+      resolution->fail("expected an integer from 2 to 1000000 (samples of the output range), got " +
+                       std::to_string(inference.resolution));
+  }
+  if (auto sampling = mamdani_only("sampling"))
+    inference.sampling = sampling->as_choice({"midpoint", "endpoints"}) == "midpoint" ? Inference::Sampling::kMidpoint
+                                                                                     : Inference::Sampling::kEndpoints;
+  return inference;
+}
+
+// `what` names the term ("term 'M' of input 'velocity'"), [lo, hi] is its variable's range.
+void check_term(const std::string& what, double lo, double hi, const char* range_owner, const Term& term) {
+  if (!term.piecewise_linear()) {
+    const ParameterProblem problem = smooth_parameter_problem(term);
+    if (problem.index >= 0)
+      throw SpecError(term.where, what + ": " + shape_parameter_names(term.shape)[static_cast<size_t>(problem.index)] +
+                                      ": " + problem.message);
+    return;
+  }
   std::vector<double> points(term.points.begin(), term.points.begin() + term.point_count());
-  const std::string what = "term " + quoted(term.name) + " of input " + quoted(input.name);
   for (size_t i = 1; i < points.size(); ++i)
     if (points[i] < points[i - 1])
       throw SpecError(term.where, what + ": breakpoints must be non-decreasing (got " + list_of(points) + ")");
-  for (double p : points)
-    if (p < input.min || p > input.max)
-      throw SpecError(term.where, what + ": breakpoint " + format_number(p) + " is outside the input's range [" +
-                                      format_number(input.min) + ", " + format_number(input.max) + "]");
+  // Breakpoints may lie beyond the range (MATLAB and fuzzylite files have them, e.g. a shoulder
+  // written as a trapezoid whose outer foot is past the limit; the engine clamps its inputs), but
+  // a term whose membership is 0 on all of the range would only ever be dead weight.
+  const Support s = support(term, lo, hi);
+  const bool misses = s.hi < lo || s.lo > hi || (s.hi == lo && !s.hi_closed) || (s.lo == hi && !s.lo_closed);
+  if (misses)
+    throw SpecError(term.where, what + ": lies outside the " + range_owner + "'s range [" + format_number(lo) + ", " +
+                                    format_number(hi) + "] (breakpoints " + list_of(points) +
+                                    "; its membership is 0 all over the range)");
   if ((term.shape == Shape::kTriangle || term.shape == Shape::kTrapezoid) && points.front() == points.back())
     throw SpecError(term.where, what + ": zero width (all breakpoints at " + format_number(points.front()) +
                                     "); the first breakpoint must be below the last");
@@ -352,7 +571,8 @@ void check_term(const InputVariable& input, const Term& term) {
 void validate_spec(const Spec& spec) {
   for (const InputVariable& input : spec.inputs) {
     for (size_t i = 0; i < input.terms.size(); ++i) {
-      check_term(input, input.terms[i]);
+      check_term("term " + quoted(input.terms[i].name) + " of input " + quoted(input.name), input.min, input.max,
+                 "input", input.terms[i]);
       for (size_t j = 0; j < i; ++j)
         if (input.terms[j].name == input.terms[i].name)
           throw SpecError(input.terms[i].where, "duplicate term name " + quoted(input.terms[i].name) + " in input " +
@@ -360,6 +580,20 @@ void validate_spec(const Spec& spec) {
                                                     std::to_string(input.terms[j].where.line) + ")");
     }
   }
+  const OutputVariable& output = spec.output;
+  for (const OutputTerm& term : output.terms) {
+    if (output.kind == OutputKind::kMamdani)
+      check_term("term " + quoted(term.name) + " of output " + quoted(output.name), output.min, output.max, "output",
+                 term.set);
+    if (output.kind == OutputKind::kLinear && term.coefficients.size() != spec.inputs.size())
+      throw SpecError(term.where, "term " + quoted(term.name) + " of output " + quoted(output.name) + ": " +
+                                      std::to_string(term.coefficients.size()) + " coefficients for " +
+                                      std::to_string(spec.inputs.size()) + " inputs");
+  }
+  if (defuzzifier_is_sugeno(spec.inference.defuzzifier) == (output.kind == OutputKind::kMamdani))
+    throw SpecError(output.where, std::string("defuzzification ") + defuzzifier_name(spec.inference.defuzzifier) +
+                                      " does not fit output " + quoted(output.name) + " of type " +
+                                      output_kind_name(output.kind));
   for (size_t i = 0; i < spec.inputs.size(); ++i)
     for (size_t j = 0; j < i; ++j)
       if (spec.inputs[j].name == spec.inputs[i].name)
@@ -390,14 +624,10 @@ Spec load_spec(const std::string& path) {
   const YamlValue inputs = reader.required("inputs");
   for (const YamlValue& item : inputs.items()) spec.inputs.push_back(parse_input(item));
   if (spec.inputs.empty()) inputs.fail("expected at least one input");
-  spec.output = parse_output(reader.required("output"));
+  spec.output = parse_output(reader.required("output"), spec.inputs);
+  if (spec.is_mamdani()) spec.inference.defuzzifier = Defuzzifier::kCentroid;
 
-  if (auto inference = reader.optional("inference")) {
-    const MapReader inference_reader(*inference, {"and", "defuzzification"});
-    if (auto op = inference_reader.optional("and"))
-      spec.inference.and_operator = op->as_choice({"min", "product"}) == "min" ? AndOperator::kMin : AndOperator::kProduct;
-    if (auto defuzz = inference_reader.optional("defuzzification")) defuzz->as_choice({"weighted_average"});
-  }
+  if (auto inference = reader.optional("inference")) spec.inference = parse_inference(*inference, spec.output);
 
   validate_spec(spec);  // rules refer to terms: check the terms first
 
@@ -444,7 +674,29 @@ Spec load_spec(const std::string& path) {
       if (!found)
         throw SpecError(free.where, "tuning.breakpoints: unknown input " + quoted(free.input) + "; expected one of " +
                                         names_of(spec.inputs));
+      // The tuner moves breakpoints; a smooth term's parameters are none.
+      for (const Term& term : spec.inputs[static_cast<size_t>(spec.input_with_name(free.input))].terms)
+        if (!term.piecewise_linear())
+          throw SpecError(free.where, "tuning.breakpoints." + free.input + ": term " + quoted(term.name) + " is a " +
+                                          shape_name(term.shape) +
+                                          "; tune moves the breakpoints of triangle, trapezoid and shoulder terms "
+                                          "only (leave this input out of tuning.breakpoints)");
+      // The tuner's coding keeps the range limits fixed and every breakpoint between them.
+      const InputVariable& free_input = spec.inputs[static_cast<size_t>(spec.input_with_name(free.input))];
+      for (const Term& term : free_input.terms)
+        for (int k = 0; k < term.point_count(); ++k)
+          if (term.points[k] < free_input.min || term.points[k] > free_input.max)
+            throw SpecError(free.where, "tuning.breakpoints." + free.input + ": term " + quoted(term.name) +
+                                            " has breakpoint " + format_number(term.points[k]) +
+                                            " outside the input's range [" + format_number(free_input.min) + ", " +
+                                            format_number(free_input.max) +
+                                            "]; tune moves breakpoints inside the range only");
     }
+    if (spec.tuning->output && spec.output.kind != OutputKind::kConstant)
+      throw SpecError(spec.tuning->output->where,
+                      "tuning.output: output " + quoted(spec.output.name) + " is of type " +
+                          output_kind_name(spec.output.kind) +
+                          "; tune moves the constants of a constant output only (remove tuning.output)");
   }
   return spec;
 }

@@ -67,6 +67,7 @@ TuningSection parse_tuning_section(const YamlValue& value) {
   }
   if (auto output = reader.optional("output")) {
     FreeOutput free;
+    free.where = output->node().IsNull() ? value.where() : output->where();
     if (!output->node().IsNull()) {
       const MapReader o(*output, {"symmetric", "scale"});
       if (auto s = o.optional("symmetric")) free.symmetric = s->as_bool();

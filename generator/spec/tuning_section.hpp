@@ -19,6 +19,7 @@ struct FreeBreakpoints {
 struct FreeOutput {
   bool symmetric = false;            // constants stay mirror images about the middle of the range
   double min_scale = 1.0, max_scale = 1.0;  // the outermost constants may shrink to min_scale x
+  SourceLocation where;  // the `output` key's value
 };
 
 struct Bounds {

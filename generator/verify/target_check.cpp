@@ -119,6 +119,8 @@ TargetCost measure_target_cost(const ResolvedModel& model, const Spec& spec, con
                               verify::count_instructions(lut_elf, model.prefix + "_flc_step", verify::step_calls(model, vectors)));
 
   // The baseline: a direct float evaluation of the same spec, compiled for the same core.
+  cost.float_baseline_skipped = float_baseline_unsupported(spec);
+  if (!cost.float_baseline_skipped.empty()) return cost;
   const std::string float_dir = sources_dir + "/cost_float";
   ensure_directory(float_dir);
   for (const GeneratedFile& file : emit_float_baseline(spec, model.spec_sha256))
@@ -132,6 +134,14 @@ TargetCost measure_target_cost(const ResolvedModel& model, const Spec& spec, con
 }
 
 nlohmann::ordered_json target_cost_json(const TargetCost& cost) {
+  if (!cost.float_baseline_skipped.empty())
+    return {{"lookup_table", code_cost_json(cost.lookup_table)},
+            {"float_baseline", nullptr},
+            {"float_baseline_skipped", cost.float_baseline_skipped},
+            {"tables_bytes", cost.table_bytes},
+            {"instruction_ratio_float_over_lut", nullptr},
+            {"timing", "cycles estimated from the Cortex-M4 TRM instruction timings (zero wait states; see "
+                       "generator/verify/cortex_m4_timing.cpp)"}};
   const double ratio = cost.lookup_table.instructions_median > 0
                            ? static_cast<double>(cost.float_baseline.instructions_median) / cost.lookup_table.instructions_median
                            : 0.0;
@@ -154,6 +164,10 @@ std::string target_cost_summary(const TargetCost& cost) {
                   c.cycles_median, c.cycles_max, c.calls);
     return std::string(line);
   };
+  if (!cost.float_baseline_skipped.empty())
+    return "cost on the Cortex-M4 (arm-none-eabi-gcc -O2, per full step):\n" + row("lookup table", cost.lookup_table) +
+           "   tables " + std::to_string(cost.table_bytes) + " B; float baseline not measured: " +
+           cost.float_baseline_skipped + "\n";
   char ratio[200];
   std::snprintf(ratio, sizeof ratio, "   tables %ld B; the float evaluation takes %.1fx the instructions of the lookup table\n",
                 cost.table_bytes,

@@ -37,6 +37,8 @@ struct CodeCost {
 struct TargetCost {
   CodeCost lookup_table, float_baseline;
   long table_bytes = 0;  // every const table of the LUT controller
+  // Why the float baseline was not measured (float_baseline_unsupported), or "" when it was.
+  std::string float_baseline_skipped;
 };
 
 TargetCost measure_target_cost(const ResolvedModel& model, const Spec& spec, const std::string& sources_dir);

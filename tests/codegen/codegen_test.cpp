@@ -12,6 +12,7 @@
 
 #include "common/sha256.hpp"
 #include "emitter/c_emitter.hpp"
+#include "emitter/float_baseline.hpp"
 #include "fuzzy/engine.hpp"
 #include "fixed_point/resolved_model.hpp"
 #include "spec/spec_loader.hpp"
@@ -139,7 +140,8 @@ TEST_P(GeneratedSources, AreByteIdenticalRunToRun) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Specs, GeneratedSources,
-                         ::testing::Values(kPaperSpec, kTunedSpec, "specs/examples/three_input_cross_track.yaml"));
+                         ::testing::Values(kPaperSpec, kTunedSpec, "specs/examples/three_input_cross_track.yaml",
+                                           "specs/examples/mamdani_heading.yaml"));
 
 TEST(CommittedSources, RegenerateByteForByte) {
   const Generated g = generate(kTunedSpec);
@@ -258,6 +260,31 @@ TEST(HostCheck, EmittedCIsCleanUnderUBSanAndASanOnAllInputPairs) {
 namespace flcgen {
 namespace {
 
+// The largest |table - float| in output LSBs on a grid the refinement never sampled (211 codes
+// per axis, 20011 for one input), against the quantized float reference.
+double independent_worst_lsb(const Spec& spec, const ResolvedModel& model) {
+  const FixedController fixed(model);
+  const Engine engine(model.quantized_spec);
+  double worst = 0;
+  const int samples = spec.inputs.size() == 1 ? 20011 : 211;
+  std::vector<int> pick(spec.inputs.size(), 0);
+  for (;;) {
+    std::int16_t codes[3] = {};
+    double x[3] = {};
+    for (size_t a = 0; a < spec.inputs.size(); ++a) {
+      const FixedAxis& axis = model.axes[a];
+      codes[a] = static_cast<std::int16_t>(axis.min_code + static_cast<std::int64_t>(axis.max_code - axis.min_code) * pick[a] / (samples - 1));
+      x[a] = from_code(codes[a], axis.format);
+    }
+    worst = std::max(worst, std::abs(from_code(fixed.omega(codes), model.output_format) - engine.evaluate(x)) /
+                                q_resolution(model.output_format));
+    size_t a = spec.inputs.size();
+    while (a > 0 && ++pick[a - 1] == samples) pick[--a] = 0;
+    if (a == 0) break;
+  }
+  return worst;
+}
+
 // `grid: auto` on surfaces that are not multilinear between the breakpoints (rule lists over
 // shoulders, a 1-input weighted average of non-partition terms): the knots are refined where the
 // error is until the table meets the tolerance, and the result really does meet it.
@@ -281,32 +308,55 @@ TEST_P(RefinedKnots, MeetTheToleranceTheSpecAsks) {
     knots += model.axes[a].knots.size();
   }
   EXPECT_GT(knots, breakpoint_knots);
-  // An independent check on a grid the refinement never sampled (odd codes, 997 per axis).
-  const FixedController fixed(model);
-  const Engine engine(model.quantized_spec);
-  double worst = 0;
-  const int samples = spec.inputs.size() == 1 ? 20011 : 211;
-  std::vector<int> pick(spec.inputs.size(), 0);
-  for (;;) {
-    std::int16_t codes[3] = {};
-    double x[3] = {};
-    for (size_t a = 0; a < spec.inputs.size(); ++a) {
-      const FixedAxis& axis = model.axes[a];
-      codes[a] = static_cast<std::int16_t>(axis.min_code + static_cast<std::int64_t>(axis.max_code - axis.min_code) * pick[a] / (samples - 1));
-      x[a] = from_code(codes[a], axis.format);
-    }
-    worst = std::max(worst, std::abs(from_code(fixed.omega(codes), model.output_format) - engine.evaluate(x)) /
-                                q_resolution(model.output_format));
-    size_t a = spec.inputs.size();
-    while (a > 0 && ++pick[a - 1] == samples) pick[--a] = 0;
-    if (a == 0) break;
-  }
+  const double worst = independent_worst_lsb(spec, model);
   EXPECT_LE(worst, 16.0);
   RecordProperty("max_error_lsb", std::to_string(worst));
 }
 
 INSTANTIATE_TEST_SUITE_P(Specs, RefinedKnots,
                          ::testing::Values("specs/examples/shoulders_rule_list.yaml", "specs/examples/one_input_heading.yaml"));
+
+// Smooth terms and Mamdani inference: `generate` samples the engine, so `grid: auto` refines the
+// knots of these too until the table meets the spec's own tolerance (their fixed_point sections),
+// and the emitted C is the host model on every input pair.
+class SmoothAndMamdaniTables : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SmoothAndMamdaniTables, HostCheckMeetTheSpecsToleranceAndEmittedCEqualsTheModel) {
+  const Generated g = generate(GetParam());
+  ASSERT_TRUE(g.spec.fixed_point);
+  const double tolerance = g.spec.fixed_point->tolerance_lsb;
+  EXPECT_EQ(g.model.grid, GridKind::kKnots);
+  EXPECT_NE(g.model.grid_reason.find("refined knots"), std::string::npos) << g.model.grid_reason;
+  EXPECT_LE(static_cast<int>(g.model.table_bytes()), g.spec.fixed_point->max_table_bytes);
+  const double worst = independent_worst_lsb(g.spec, g.model);
+  EXPECT_LE(worst, tolerance);
+  RecordProperty("max_error_lsb", std::to_string(worst));
+  RecordProperty("table_bytes", std::to_string(g.model.table_bytes()));
+  const TempDir dir;
+  write_all(g, dir);
+  const HostCheckResult result = run_host_exhaustive(g.model, dir.path().string(), 0);
+  EXPECT_EQ(result.vectors, 4294967296ull);
+  EXPECT_EQ(result.mismatches, 0u) << result.first_mismatch;
+}
+
+INSTANTIATE_TEST_SUITE_P(Specs, SmoothAndMamdaniTables,
+                         ::testing::Values("specs/examples/gaussian_heading.yaml", "specs/examples/mamdani_heading.yaml"));
+
+// verify's float baseline writes constant Sugeno controllers over piecewise-linear terms; for
+// the others it says why, and verify reports the cost without it.
+TEST(FloatBaselineScope, NamesWhatItCannotWrite) {
+  EXPECT_EQ(float_baseline_unsupported(load_spec(kPaperSpec)), "");
+  EXPECT_EQ(float_baseline_unsupported(load_spec("specs/examples/mamdani_heading.yaml")),
+            "output 'omega' is of type mamdani (the float baseline writes constant consequents only)");
+  EXPECT_EQ(float_baseline_unsupported(load_spec("specs/examples/gaussian_heading.yaml")),
+            "term 'NB' of input 'heading_error' is a gaussian2 (the float baseline writes triangles, trapezoids and "
+            "shoulders only)");
+  Spec weighted_sum = load_spec(kPaperSpec);
+  weighted_sum.inference.defuzzifier = Defuzzifier::kWeightedSum;
+  EXPECT_EQ(float_baseline_unsupported(weighted_sum),
+            "defuzzification weighted_sum (the float baseline writes the weighted average only)");
+  EXPECT_THROW(emit_float_baseline(load_spec("specs/examples/sigmoid_linear_or.yaml"), "0"), std::invalid_argument);
+}
 
 }  // namespace
 }  // namespace flcgen

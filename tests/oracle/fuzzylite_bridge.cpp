@@ -53,7 +53,8 @@ std::string fuzzylite_rule_text(const Spec& spec, const Rule& rule) {
   for (size_t i = 0; i < spec.inputs.size(); ++i) {
     if (rule.antecedent[i] == Rule::kAnyTerm) continue;
     const InputVariable& input = spec.inputs[i];
-    antecedent += (antecedent.empty() ? "" : " and ") + checked_name(input.name) + " is " +
+    antecedent += (antecedent.empty() ? "" : rule.connective == Connective::kAnd ? " and " : " or ") +
+                  checked_name(input.name) + " is " +
                   checked_name(input.terms[static_cast<size_t>(rule.antecedent[i])].name);
   }
   if (antecedent.empty()) throw std::invalid_argument("fuzzylite bridge: a rule must test at least one input");
@@ -71,10 +72,43 @@ FuzzyliteController::FuzzyliteController(const Spec& spec) : engine_(std::make_u
   }
 
   auto output = std::make_unique<fl::OutputVariable>(checked_name(spec.output.name), spec.output.min, spec.output.max);
-  for (const OutputTerm& term : spec.output.terms)
-    output->addTerm(new fl::Constant(checked_name(term.name), term.value));
-  output->setDefuzzifier(new fl::WeightedAverage(fl::WeightedDefuzzifier::TakagiSugeno));
-  output->setAggregation(fl::null);  // Takagi-Sugeno: the defuzzifier reads each fired term
+  const Inference& inference = spec.inference;
+  for (const OutputTerm& term : spec.output.terms) {
+    switch (spec.output.kind) {
+      case OutputKind::kConstant: output->addTerm(new fl::Constant(checked_name(term.name), term.value)); break;
+      case OutputKind::kLinear: {
+        std::vector<fl::scalar> coefficients(term.coefficients.begin(), term.coefficients.end());
+        coefficients.push_back(term.value);  // fuzzylite's c_1 ... c_n k
+        output->addTerm(new fl::Linear(checked_name(term.name), coefficients, engine_.get()));
+        break;
+      }
+      case OutputKind::kMamdani:
+        output->addTerm(make_fuzzylite_term(term.set, spec.output.min, spec.output.max).release());
+        break;
+    }
+  }
+  const int resolution = inference.resolution;
+  switch (inference.defuzzifier) {
+    case Defuzzifier::kWeightedAverage:
+      output->setDefuzzifier(new fl::WeightedAverage(fl::WeightedDefuzzifier::TakagiSugeno));
+      break;
+    case Defuzzifier::kWeightedSum: output->setDefuzzifier(new fl::WeightedSum(fl::WeightedDefuzzifier::TakagiSugeno)); break;
+    case Defuzzifier::kCentroid: output->setDefuzzifier(new fl::Centroid(resolution)); break;
+    case Defuzzifier::kBisector: output->setDefuzzifier(new fl::Bisector(resolution)); break;
+    case Defuzzifier::kMeanOfMaximum: output->setDefuzzifier(new fl::MeanOfMaximum(resolution)); break;
+    case Defuzzifier::kSmallestOfMaximum: output->setDefuzzifier(new fl::SmallestOfMaximum(resolution)); break;
+    case Defuzzifier::kLargestOfMaximum: output->setDefuzzifier(new fl::LargestOfMaximum(resolution)); break;
+  }
+  if (spec.is_mamdani()) {
+    if (inference.sampling != Inference::Sampling::kMidpoint)
+      throw std::invalid_argument("fuzzylite bridge: fuzzylite samples at midpoints only");
+    if (inference.aggregation == Aggregation::kMax)
+      output->setAggregation(new fl::Maximum);
+    else
+      output->setAggregation(new fl::UnboundedSum);
+  } else {
+    output->setAggregation(fl::null);  // Takagi-Sugeno: the defuzzifier reads each fired term
+  }
   output->setDefaultValue(spec.output.default_value);
   output->setLockPreviousValue(false);
   output->setLockValueInRange(false);  // flcgen does not clamp the output either
@@ -82,10 +116,20 @@ FuzzyliteController::FuzzyliteController(const Spec& spec) : engine_(std::make_u
   engine_->addOutputVariable(output.release());
 
   auto rules = std::make_unique<fl::RuleBlock>("rules");
-  if (spec.inference.and_operator == AndOperator::kProduct)
+  if (inference.and_operator == AndOperator::kProduct)
     rules->setConjunction(new fl::AlgebraicProduct);
   else
     rules->setConjunction(new fl::Minimum);
+  if (inference.or_operator == OrOperator::kMax)
+    rules->setDisjunction(new fl::Maximum);
+  else
+    rules->setDisjunction(new fl::AlgebraicSum);
+  if (spec.is_mamdani()) {
+    if (inference.implication == Implication::kMin)
+      rules->setImplication(new fl::Minimum);
+    else
+      rules->setImplication(new fl::AlgebraicProduct);
+  }
   rules->setActivation(new fl::General);
   for (const Rule& rule : spec.rules) rules->addRule(fl::Rule::parse(fuzzylite_rule_text(spec, rule), engine_.get()));
   engine_->addRuleBlock(rules.release());

@@ -6,10 +6,19 @@
 //   trapezoid (a, b, c, d)      -> fl::Trapezoid(a, b, c, d)
 //   left_shoulder (a, b), a < b -> fl::Ramp(b, a)   (decreasing: 1 at and below a, 0 at and above b)
 //   right_shoulder (a, b), a < b-> fl::Ramp(a, b)
-//   output constants            -> fl::Constant; fl::WeightedAverage(TakagiSugeno), no aggregation
+//   smooth shapes               -> fl::Gaussian, GaussianProduct, Bell, Sigmoid, SigmoidDifference,
+//                                  SigmoidProduct, ZShape, SShape, PiShape (same parameter order)
+//   output constants            -> fl::Constant; fl::WeightedAverage or fl::WeightedSum
+//                                  (TakagiSugeno), no aggregation
+//   linear outputs              -> fl::Linear(c_1 ... c_n, c_0) on the engine's input variables
+//   Mamdani outputs             -> each set as an input term; fl::Centroid, Bisector, MeanOfMaximum,
+//                                  SmallestOfMaximum or LargestOfMaximum with the spec's resolution
+//                                  (midpoint sampling only); implication fl::Minimum or
+//                                  fl::AlgebraicProduct; aggregation fl::Maximum or fl::UnboundedSum
 //   AND                         -> fl::AlgebraicProduct or fl::Minimum; activation fl::General
-//   rules                       -> fl::Rule::parse("if x is A and y is B then z is C"), an input the
-//                                  rule does not test is left out of the text
+//   OR                          -> fl::Maximum or fl::AlgebraicSum
+//   rules                       -> fl::Rule::parse("if x is A and y is B then z is C"), `or` for an
+//                                  if_any rule; an input the rule does not test is left out
 //   no rule fires               -> the output's default value
 // A shoulder with a vertical edge (a == b) is a step, and fl::Ramp(a, a) is 0 everywhere, so those
 // two become trapezoids instead (see make_fuzzylite_term).

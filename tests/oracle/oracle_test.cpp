@@ -10,6 +10,14 @@
 //   - a rule firing with a strength in (0, kWeakFiringMargin): fuzzylite drops strengths below 1e-6.
 // With fuzzylite's tolerance set to 0 the two must agree everywhere, inside those bands too.
 // Each comparison records its point counts and its largest difference (RecordProperty).
+//
+// The cases cover every membership shape (the smooth ones in gaussian_heading, sigmoid_linear_or
+// and mamdani_smooth), constant and linear Sugeno outputs with the weighted average and the
+// weighted sum, OR rules with max and the probabilistic sum, and Mamdani outputs with min and
+// product implication, max and sum aggregation and all five defuzzifiers, at the spec's
+// resolution with midpoint sampling (fuzzylite's). Some cases vary a file's inference settings
+// (OracleCase::adjust). Mamdani points where rules fire but the sampled aggregate is 0 are left
+// out: flcgen gives the default there, fuzzylite NaN (docs/spec.md#mamdani-inference).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -48,6 +56,13 @@ constexpr std::uint64_t kSeed = 20210521;
 struct OracleCase {
   const char* name;
   const char* spec;  // relative to the source tree
+  // Only the comparison without fuzzylite's tolerance: for Gaussian and bell terms, whose tails
+  // give some rule a strength below 1e-6 at nearly every point (fuzzylite drops those rules, and
+  // the default-tolerance comparison skips such points, leaving too few), and for smallest/largest
+  // of maximum on smooth sets, where fuzzylite takes degrees within 1e-6 of the maximum as equal
+  // to it (Op::isGt, Op::isGE) and so picks a neighbouring sample.
+  bool exact_only = false;
+  void (*adjust)(Spec&) = nullptr;  // a variant of the file's inference settings
 };
 
 const OracleCase kCases[] = {
@@ -56,6 +71,53 @@ const OracleCase kCases[] = {
     {"shoulders_rule_list", "specs/examples/shoulders_rule_list.yaml"},
     {"three_input_cross_track", "specs/examples/three_input_cross_track.yaml"},
     {"one_input_heading", "specs/examples/one_input_heading.yaml"},
+    {"shoulders_weighted_sum", "specs/examples/shoulders_rule_list.yaml", false,
+     [](Spec& s) { s.inference.defuzzifier = Defuzzifier::kWeightedSum; }},
+    {"gaussian_heading", "specs/examples/gaussian_heading.yaml", true},
+    {"gaussian_heading_weighted_sum", "specs/examples/gaussian_heading.yaml", true,
+     [](Spec& s) { s.inference.defuzzifier = Defuzzifier::kWeightedSum; }},
+    {"sigmoid_linear_or", "specs/examples/sigmoid_linear_or.yaml"},
+    {"sigmoid_linear_or_max_product", "specs/examples/sigmoid_linear_or.yaml", false,
+     [](Spec& s) {
+       s.inference.or_operator = OrOperator::kMax;
+       s.inference.and_operator = AndOperator::kProduct;
+       s.inference.defuzzifier = Defuzzifier::kWeightedSum;
+     }},
+    {"mamdani_heading", "specs/examples/mamdani_heading.yaml"},
+    {"mamdani_heading_min_max", "specs/examples/mamdani_heading.yaml", false,
+     [](Spec& s) {
+       s.inference.implication = Implication::kMin;
+       s.inference.aggregation = Aggregation::kMax;
+     }},
+    {"mamdani_heading_bisector", "specs/examples/mamdani_heading.yaml", false,
+     [](Spec& s) { s.inference.defuzzifier = Defuzzifier::kBisector; }},
+    {"mamdani_heading_mean_of_maximum", "specs/examples/mamdani_heading.yaml", false,
+     [](Spec& s) { s.inference.defuzzifier = Defuzzifier::kMeanOfMaximum; }},
+    {"mamdani_heading_smallest_of_maximum", "specs/examples/mamdani_heading.yaml", false,
+     [](Spec& s) { s.inference.defuzzifier = Defuzzifier::kSmallestOfMaximum; }},
+    {"mamdani_heading_largest_of_maximum", "specs/examples/mamdani_heading.yaml", false,
+     [](Spec& s) { s.inference.defuzzifier = Defuzzifier::kLargestOfMaximum; }},
+    {"mamdani_smooth", "specs/examples/mamdani_smooth.yaml"},
+    {"mamdani_smooth_centroid_min_max", "specs/examples/mamdani_smooth.yaml", false,
+     [](Spec& s) {
+       s.inference.defuzzifier = Defuzzifier::kCentroid;
+       s.inference.implication = Implication::kMin;
+       s.inference.aggregation = Aggregation::kMax;
+       s.inference.or_operator = OrOperator::kProbabilistic;
+       s.inference.resolution = 157;
+     }},
+    {"mamdani_smooth_mean_of_maximum", "specs/examples/mamdani_smooth.yaml", false,
+     [](Spec& s) {
+       s.inference.defuzzifier = Defuzzifier::kMeanOfMaximum;
+       s.inference.aggregation = Aggregation::kMax;
+     }},
+    {"mamdani_smooth_smallest_of_maximum", "specs/examples/mamdani_smooth.yaml", true,
+     [](Spec& s) { s.inference.defuzzifier = Defuzzifier::kSmallestOfMaximum; }},
+    {"mamdani_smooth_largest_of_maximum", "specs/examples/mamdani_smooth.yaml", true,
+     [](Spec& s) {
+       s.inference.defuzzifier = Defuzzifier::kLargestOfMaximum;
+       s.inference.implication = Implication::kMin;
+     }},
 };
 
 void PrintTo(const OracleCase& oracle_case, std::ostream* out) { *out << oracle_case.spec; }
@@ -93,11 +155,21 @@ class Uniform {
   std::mt19937_64 engine_;
 };
 
-// Every breakpoint of every term of an input, and the range limits, sorted.
+// Every breakpoint of every term of an input, and the range limits, sorted. The knots of the
+// quadratic splines (z, s, pi: each start, middle and end) count too, since fuzzylite compares x
+// with them; the other smooth shapes' parameters are no breakpoints.
 std::vector<double> breakpoints(const InputVariable& input) {
   std::vector<double> points = {input.min, input.max};
-  for (const Term& term : input.terms)
-    for (int k = 0; k < term.point_count(); ++k) points.push_back(term.points[k]);
+  for (const Term& term : input.terms) {
+    const auto& p = term.points;
+    if (term.piecewise_linear()) {
+      for (int k = 0; k < term.point_count(); ++k) points.push_back(p[k]);
+    } else if (term.shape == Shape::kZShape || term.shape == Shape::kSShape) {
+      points.insert(points.end(), {p[0], 0.5 * (p[0] + p[1]), p[1]});
+    } else if (term.shape == Shape::kPiShape) {
+      points.insert(points.end(), {p[0], 0.5 * (p[0] + p[1]), p[1], p[2], 0.5 * (p[2] + p[3]), p[3]});
+    }
+  }
   std::sort(points.begin(), points.end());
   points.erase(std::unique(points.begin(), points.end()), points.end());
   return points;
@@ -109,12 +181,16 @@ double clamped(const InputVariable& input, double x) { return std::clamp(x, inpu
 std::vector<double> firing_strengths(const Spec& spec, const double* x) {
   std::vector<double> strengths;
   for (const Rule& rule : spec.rules) {
-    double w = 1.0;
+    const bool conjunction = rule.connective == Connective::kAnd;
+    double w = conjunction ? 1.0 : 0.0;
     for (size_t i = 0; i < spec.inputs.size(); ++i) {
       if (rule.antecedent[i] == Rule::kAnyTerm) continue;
       const InputVariable& input = spec.inputs[i];
       const double mu = membership(input.terms[static_cast<size_t>(rule.antecedent[i])], clamped(input, x[i]));
-      w = spec.inference.and_operator == AndOperator::kProduct ? w * mu : std::min(w, mu);
+      if (conjunction)
+        w = spec.inference.and_operator == AndOperator::kProduct ? w * mu : std::min(w, mu);
+      else
+        w = spec.inference.or_operator == OrOperator::kMax ? std::max(w, mu) : w + mu - w * mu;
     }
     strengths.push_back(w);
   }
@@ -140,6 +216,7 @@ bool has_weak_rule(const Spec& spec, const double* x) {
 
 struct Comparison {
   long compared = 0, near_breakpoint = 0, weak_rule = 0, outside_range = 0;
+  long empty_aggregate = 0;  // Mamdani: rules fire, but the cut sets are 0 at every sample
   double max_difference = 0.0;
   std::vector<double> worst;  // the point of max_difference
   double output_min = std::numeric_limits<double>::infinity();
@@ -173,6 +250,13 @@ class OracleComparer {
       if (skip_ && has_weak_rule(spec_, x)) {
         ++result.weak_rule;
         continue;
+      }
+      if (spec_.is_mamdani() && engine_.total_weight(x) > 0.0) {
+        const std::vector<double> aggregate = engine_.aggregate(x);
+        if (std::all_of(aggregate.begin(), aggregate.end(), [](double a) { return a == 0.0; })) {
+          ++result.empty_aggregate;  // flcgen gives the default, fuzzylite NaN (docs/spec.md)
+          continue;
+        }
       }
       for (size_t i = 0; i < n; ++i)
         if (x[i] != clamped(spec_.inputs[i], x[i])) {
@@ -247,7 +331,10 @@ std::vector<double> grid_points(const Spec& spec, const std::vector<std::vector<
   return points;
 }
 
+// How far apart the outputs must be for the points to span the surface: the spread of the
+// constants; for linear and Mamdani outputs a quarter of the output's range.
 double constant_spread(const Spec& spec) {
+  if (spec.output.kind != OutputKind::kConstant) return 0.5 * (spec.output.max - spec.output.min);
   double lo = spec.output.terms.front().value, hi = lo;
   for (const OutputTerm& term : spec.output.terms) {
     lo = std::min(lo, term.value);
@@ -258,13 +345,19 @@ double constant_spread(const Spec& spec) {
 
 class OracleTest : public ::testing::TestWithParam<OracleCase> {
  protected:
-  Spec spec_ = load_spec(source_path(GetParam().spec));
+  Spec spec_ = adjusted(load_spec(source_path(GetParam().spec)), GetParam().adjust);
+
+  static Spec adjusted(Spec spec, void (*adjust)(Spec&)) {
+    if (adjust) adjust(spec);
+    return spec;
+  }
 
   void record(const std::string& prefix, const Comparison& c) {
     RecordProperty(prefix + "_points_compared", std::to_string(c.compared));
     RecordProperty(prefix + "_points_outside_range", std::to_string(c.outside_range));
     RecordProperty(prefix + "_skipped_near_breakpoint", std::to_string(c.near_breakpoint));
     RecordProperty(prefix + "_skipped_weak_rule", std::to_string(c.weak_rule));
+    RecordProperty(prefix + "_skipped_empty_aggregate", std::to_string(c.empty_aggregate));
     RecordProperty(prefix + "_max_abs_difference", scientific(c.max_difference));
   }
 
@@ -278,6 +371,7 @@ class OracleTest : public ::testing::TestWithParam<OracleCase> {
 };
 
 TEST_P(OracleTest, AgreesWithFuzzyliteAwayFromItsTolerance) {
+  if (GetParam().exact_only) GTEST_SKIP() << "compared without fuzzylite's tolerance only (see OracleCase)";
   OracleComparer comparer(spec_, /*skip_tolerance_zones=*/true);
   const Comparison random = comparer.compare(random_points(spec_, kRandomCandidates));
   const Comparison grid = comparer.compare(grid_points(spec_, comparer.edges(), {2e-5}));
@@ -379,6 +473,31 @@ TEST(FuzzyliteBridge, TermsHaveFlcgensMembership) {
       EXPECT_EQ(theirs->membership(x), membership(term, x))
           << shape_name(row.shape) << " (" << row.points[0] << ", " << row.points[1] << ", " << row.points[2]
           << ", " << row.points[3] << ") at x = " << x << " as " << theirs->toString();
+  }
+}
+
+TEST(FuzzyliteBridge, SmoothTermsHaveFlcgensMembership) {
+  const ScopedMachEps exact(0.0);
+  const TermRow rows[] = {
+      {Shape::kGaussian, {0.4, 0.15, 0, 0}},           {Shape::kGaussian2, {0.3, 0.1, 0.6, 0.2}},
+      {Shape::kGaussian2, {0.6, 0.1, 0.3, 0.2}},       {Shape::kBell, {0.5, 0.2, 2.5, 0}},
+      {Shape::kBell, {0.5, -0.2, 1.0, 0}},             {Shape::kSigmoid, {0.5, 12.0, 0, 0}},
+      {Shape::kSigmoid, {0.5, -7.0, 0, 0}},            {Shape::kSigmoidDifference, {0.3, 10.0, 10.0, 0.7}},
+      {Shape::kSigmoidDifference, {0.7, 10.0, 10.0, 0.3}}, {Shape::kSigmoidProduct, {0.3, 10.0, -10.0, 0.7}},
+      {Shape::kZShape, {0.2, 0.8, 0, 0}},              {Shape::kSShape, {0.2, 0.8, 0, 0}},
+      {Shape::kPiShape, {0.1, 0.4, 0.5, 0.9}},         {Shape::kPiShape, {0.1, 0.4, 0.4, 0.9}},
+  };
+  for (const TermRow& row : rows) {
+    Term term;
+    term.name = "T";
+    term.shape = row.shape;
+    term.points = row.points;
+    const std::unique_ptr<fl::Term> theirs = oracle::make_fuzzylite_term(term, 0.0, 1.0);
+    for (int k = 0; k <= 1000; ++k) {
+      const double x = k / 1000.0;
+      EXPECT_NEAR(theirs->membership(x), membership(term, x), 1e-15)
+          << shape_name(row.shape) << " at x = " << x << " as " << theirs->toString();
+    }
   }
 }
 

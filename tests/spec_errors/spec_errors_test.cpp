@@ -121,6 +121,9 @@ TEST(spec_errors_corpus, TheFilesTheCasesStartFromAreValid) {
   const Scenario scenario = load_scenario(kSourceDir + "/specs/scenarios/paper_60m.yaml");
   EXPECT_EQ(scenario.name, "paper_60m");
   EXPECT_EQ(scenario.path.segments().size(), 3u);
+  // The cases of smooth shapes, linear and Mamdani outputs, OR rules start from these.
+  for (const char* example : {"gaussian_heading", "sigmoid_linear_or", "mamdani_heading", "mamdani_smooth"})
+    EXPECT_NO_THROW(load_spec(kSourceDir + "/specs/examples/" + example + ".yaml")) << example;
 }
 
 struct CommandResult {

@@ -226,5 +226,37 @@ TEST(LintUnused, GapSpecReportsItsUnusedOutputTermToo) {
   EXPECT_EQ(findings[1].message, "output term 'D' is not used by any rule");
 }
 
+// Mamdani: the monotonicity lint compares the centroids of the output sets. In
+// specs/examples/mamdani_heading.yaml row PB is [NS, NB, NB]; making its SLOW cell PB (centroid
+// about +4.3) turns it against every other cell of the SLOW column (all negative past ZE).
+TEST(LintMamdani, ComparesTheCentroidsOfTheOutputSets) {
+  TempDir dir;
+  const std::string path = std::string(FLCGEN_SOURCE_DIR) + "/specs/examples/mamdani_heading.yaml";
+  EXPECT_TRUE(lint_spec(load_spec(path)).empty());
+  const std::string text = test_support::replace_once(test_support::read_text(path), "PB: [NS, NB, NB]", "PB: [PB, NB, NB]");
+  const std::vector<LintFinding> findings = lint_spec(load_spec(dir.write("odd.yaml", text)));
+  ASSERT_EQ(count(findings, Severity::kWarning), 1) << all_text(findings);
+  EXPECT_NE(findings[0].message.find("rule (heading_error PB, velocity SLOW) -> PB (centroid 4."), std::string::npos)
+      << findings[0].message;
+}
+
+// A z_shape is 0 from its end on: with no other term there, no rule fires.
+TEST(LintSmooth, CoverageSeesWhereASplineShapeEnds) {
+  TempDir dir;
+  const std::string path = std::string(FLCGEN_SOURCE_DIR) + "/specs/examples/sigmoid_linear_or.yaml";
+  std::string text = test_support::read_text(path);
+  const size_t begin = text.find("  list:\n"), end = text.find("\nconventions:");
+  ASSERT_NE(begin, std::string::npos);
+  ASSERT_NE(end, std::string::npos);
+  // Only SLOW (z_shape, 0 from 0.7 on) and FAST (s_shape, 0 up to 0.7) are tested: nothing fires
+  // at velocity 0.7 itself.
+  text = text.substr(0, begin) +
+         "  list:\n    - {if: {velocity: SLOW}, then: HOLD}\n    - {if: {velocity: FAST}, then: TURN_R}\n" +
+         text.substr(end);
+  const std::vector<LintFinding> findings = lint_spec(load_spec(dir.write("gap.yaml", text)));
+  ASSERT_EQ(count(findings, Severity::kError), 1) << all_text(findings);
+  EXPECT_NE(findings[0].message.find("velocity = 0.7"), std::string::npos) << findings[0].message;
+}
+
 }  // namespace
 }  // namespace flcgen

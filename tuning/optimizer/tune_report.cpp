@@ -19,13 +19,16 @@ constexpr int kRealisticTrials = 30;
 nlohmann::ordered_json controller_values(const Spec& spec) {
   nlohmann::ordered_json out;
   for (const InputVariable& input : spec.inputs) {
-    std::set<double> points;
-    for (const Term& term : input.terms) points.insert(term.points.begin(), term.points.begin() + term.point_count());
+    std::set<double> points;  // of the piecewise-linear terms: a smooth term's parameters are not moved
+    for (const Term& term : input.terms)
+      if (term.piecewise_linear()) points.insert(term.points.begin(), term.points.begin() + term.point_count());
     out[input.name + ".breakpoints"] = std::vector<double>(points.begin(), points.end());
   }
-  nlohmann::ordered_json constants;
-  for (const OutputTerm& term : spec.output.terms) constants[term.name] = term.value;
-  out[spec.output.name + ".constants"] = constants;
+  if (spec.output.kind == OutputKind::kConstant) {
+    nlohmann::ordered_json constants;
+    for (const OutputTerm& term : spec.output.terms) constants[term.name] = term.value;
+    out[spec.output.name + ".constants"] = constants;
+  }
   for (const GuidanceField& field : kGuidanceFields) out[field.key] = spec.guidance.*field.member;
   return out;
 }

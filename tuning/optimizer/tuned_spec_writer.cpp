@@ -66,9 +66,11 @@ std::string write_tuned_spec(const std::string& original_text, const Spec& origi
 
   for (size_t i = 0; i < original.inputs.size(); ++i) {
     std::map<double, double> moved;  // original breakpoint -> tuned breakpoint
-    for (size_t t = 0; t < original.inputs[i].terms.size(); ++t)
+    for (size_t t = 0; t < original.inputs[i].terms.size(); ++t) {
+      if (!original.inputs[i].terms[t].piecewise_linear()) continue;  // smooth parameters are never tuned
       for (int k = 0; k < original.inputs[i].terms[t].point_count(); ++k)
         moved[original.inputs[i].terms[t].points[k]] = tuned.inputs[i].terms[t].points[k];
+    }
     const YAML::Node terms = root["inputs"][i]["terms"];
     const auto rewrite = [&](const YAML::Node& number) {
       const double old_value = number.as<double>();
@@ -81,7 +83,8 @@ std::string write_tuned_spec(const std::string& original_text, const Spec& origi
         for (const YAML::Node& point : term["points"]) rewrite(point);
     }
   }
-  for (size_t t = 0; t < original.output.terms.size(); ++t) {
+  // Only constants are tuned (load_spec refuses tuning.output for linear and Mamdani outputs).
+  for (size_t t = 0; t < original.output.terms.size() && original.output.kind == OutputKind::kConstant; ++t) {
     const YAML::Node number = root["output"]["terms"][original.output.terms[t].name];
     patcher.replace(number, original.output.terms[t].value, tuned.output.terms[t].value);
   }

@@ -1,4 +1,4 @@
-# expect: term 'VF' of input 'velocity': breakpoint 1.8 is outside the input's range [0, 1.5]
+# expect: term 'VF' of input 'velocity': lies outside the input's range [0, 1.5] (breakpoints 1.5, 1.8; its membership is 0 all over the range)
 # at: 26:16
 flcgen: 1
 name: nguyen_vu_2021
@@ -23,7 +23,7 @@ inputs:
       - {name: S, shape: triangle, points: [0.0, 0.3, 0.6]}
       - {name: M, shape: triangle, points: [0.3, 0.6, 0.9]}
       - {name: F, shape: trapezoid, points: [0.6, 0.8, 1.0, 1.2]}
-      - {name: VF, shape: right_shoulder, points: [1.0, 1.8]}
+      - {name: VF, shape: right_shoulder, points: [1.5, 1.8]}
 
 output:
   name: omega

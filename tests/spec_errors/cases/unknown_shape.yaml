@@ -1,9 +1,9 @@
-# expect: input 'velocity'.terms[2].shape: expected one of triangle, trapezoid, left_shoulder, right_shoulder, got 'gaussian'
-# at: 24:26
+# expect: input 'heading_error'.terms[2].shape: expected one of triangle, trapezoid, left_shoulder, right_shoulder, gaussian, gaussian2, bell, sigmoid, sigmoid_difference, sigmoid_product, z_shape, s_shape, pi_shape, got 'gauss'
+# at: 16:27
 flcgen: 1
-name: nguyen_vu_2021
-prefix: nv
-description: Fuzzy heading controller of Nguyen & Vu (2021), Tables 1 and 2
+name: gaussian_heading
+prefix: gh
+description: Sugeno heading controller with Gaussian, two-sided Gaussian and bell terms
 
 inputs:
   - name: heading_error
@@ -11,19 +11,19 @@ inputs:
     role: heading_error
     range: [-3.141592653589793, 3.141592653589793]
     terms:
-      partition:
-        names: [VBL, BL, L, SL, Z, SR, R, BR, VBR]
-        peaks: [-3.141592653589793, -1.2, -0.6, -0.25, 0.0, 0.25, 0.6, 1.2, 3.141592653589793]
+      - {name: NB, shape: gaussian2, left_mean: -3.141592653589793, left_sigma: 0.5, right_mean: -1.2, right_sigma: 0.4}
+      - {name: NS, shape: gaussian, mean: -0.6, sigma: 0.25}
+      - {name: ZE, shape: gauss, mean: 0.0, sigma: 0.2}
+      - {name: PS, shape: gaussian, mean: 0.6, sigma: 0.25}
+      - {name: PB, shape: gaussian2, left_mean: 1.2, left_sigma: 0.4, right_mean: 3.141592653589793, right_sigma: 0.5}
   - name: velocity
     unit: m/s
     role: velocity
     range: [0.0, 1.5]
     terms:
-      - {name: VS, shape: left_shoulder, points: [0.0, 0.3]}
-      - {name: S, shape: triangle, points: [0.0, 0.3, 0.6]}
-      - {name: M, shape: gaussian, points: [0.3, 0.6, 0.9]}
-      - {name: F, shape: trapezoid, points: [0.6, 0.8, 1.0, 1.2]}
-      - {name: VF, shape: right_shoulder, points: [1.0, 1.2]}
+      - {name: SLOW, shape: bell, center: 0.0, width: 0.4, slope: 2.0}
+      - {name: MED, shape: bell, center: 0.75, width: 0.3, slope: 2.5}
+      - {name: FAST, shape: bell, center: 1.5, width: 0.4, slope: 2.0}
 
 output:
   name: omega
@@ -31,7 +31,7 @@ output:
   type: constant
   range: [-5.0, 5.0]
   default: 0.0
-  terms: {VBL: -5.0, BL: -3.0, L: -1.75, SL: -0.5, Z: 0.0, SR: 0.5, R: 1.75, BR: 3.0, VBR: 5.0}
+  terms: {NB: -5.0, NM: -3.0, NS: -1.0, ZE: 0.0, PS: 1.0, PM: 3.0, PB: 5.0}
 
 inference:
   and: product
@@ -41,17 +41,13 @@ rules:
   matrix:
     rows: heading_error
     columns: velocity
-    column_terms: [VS, S, M, F, VF]
+    column_terms: [SLOW, MED, FAST]
     table:
-      VBL: [BR, VBR, VBR, VBR, VBL]
-      BL:  [BR, BR,  VBR, VBR, VBR]
-      L:   [R,  R,   BR,  BR,  BR]
-      SL:  [SR, SR,  R,   R,   R]
-      Z:   [Z,  Z,   Z,   Z,   Z]
-      SR:  [SL, SL,  L,   L,   L]
-      R:   [L,  L,   BL,  BL,  BL]
-      BR:  [BL, BL,  VBL, VBL, VBL]
-      VBR: [BL, VBL, VBL, VBL, VBL]
+      NB: [PM, PB, PB]
+      NS: [PS, PS, PM]
+      ZE: [ZE, ZE, ZE]
+      PS: [NS, NS, NM]
+      PB: [NM, NB, NB]
 
 conventions:
   heading_error: robot_minus_target
