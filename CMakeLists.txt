@@ -61,6 +61,16 @@ add_library(flcgen_core STATIC
   generator/spec/fixed_point_section.cpp
   generator/fuzzy/membership.cpp
   generator/fuzzy/engine.cpp
+  generator/interop/text_scanner.cpp
+  generator/interop/interop_common.cpp
+  generator/interop/fis_reader.cpp
+  generator/interop/fis_writer.cpp
+  generator/interop/fll_reader.cpp
+  generator/interop/fll_writer.cpp
+  generator/interop/fcl_reader.cpp
+  generator/interop/fcl_writer.cpp
+  generator/interop/spec_yaml_writer.cpp
+  generator/interop/interop.cpp
   generator/lint/rule_lint.cpp
   generator/fixed_point/resolved_model.cpp
   generator/emitter/template_render.cpp
@@ -98,6 +108,8 @@ add_executable(flcgen
   generator/cli/tune_command.cpp
   generator/cli/generate_command.cpp
   generator/cli/verify_command.cpp
+  generator/cli/import_command.cpp
+  generator/cli/export_command.cpp
 )
 target_link_libraries(flcgen PRIVATE flcgen_core)
 target_include_directories(flcgen PRIVATE generator)

@@ -74,4 +74,20 @@ struct VerifyOptions {
 };
 int run_verify(const VerifyOptions& options);
 
+// .fis / .fll / .fcl in (generator/interop); the format follows the extension unless `from` says.
+struct ImportOptions {
+  std::string input_path;
+  std::string output_path;  // the spec (YAML)
+  std::string from;         // "fis", "fll", "fcl" or empty
+  std::vector<std::string> roles;  // "NAME=heading_error" / "NAME=velocity"
+};
+int run_import(const ImportOptions& options);
+
+struct ExportOptions {
+  std::string spec_path;
+  std::string output_path;
+  std::string to;  // "fis", "fll", "fcl" or empty: the output's extension
+};
+int run_export(const ExportOptions& options);
+
 }  // namespace flcgen

@@ -83,6 +83,21 @@ int main(int argc, char** argv) {
   verify_cmd->add_flag("--json", verify.json, "Print the JSON report instead of the summary");
   verify_cmd->add_option("--report", verify.report_path, "Also write the JSON report to this file");
 
+  ImportOptions import_options;
+  CLI::App* import_cmd = app.add_subcommand("import", "Read a MATLAB .fis, fuzzylite .fll or IEC 61131-7 .fcl controller");
+  import_cmd->add_option("file", import_options.input_path, "Controller file (.fis, .fll, .fcl)")->required();
+  import_cmd->add_option("-o,--output", import_options.output_path, "Spec to write (YAML)")->required();
+  import_cmd->add_option("--from", import_options.from, "Format, when the extension does not say")
+      ->check(CLI::IsMember({"fis", "fll", "fcl"}));
+  import_cmd->add_option("--role", import_options.roles, "NAME=heading_error or NAME=velocity (repeatable)");
+
+  ExportOptions export_options;
+  CLI::App* export_cmd = app.add_subcommand("export", "Write a spec as a MATLAB .fis, fuzzylite .fll or IEC 61131-7 .fcl file");
+  export_cmd->add_option("spec", export_options.spec_path, "Controller spec (YAML)")->required();
+  export_cmd->add_option("-o,--output", export_options.output_path, "File to write")->required();
+  export_cmd->add_option("--to", export_options.to, "Format, when the extension does not say")
+      ->check(CLI::IsMember({"fis", "fll", "fcl"}));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -101,6 +116,8 @@ int main(int argc, char** argv) {
     if (tune_cmd->parsed()) return run_tune(tune);
     if (generate_cmd->parsed()) return run_generate(generate);
     if (verify_cmd->parsed()) return run_verify(verify);
+    if (import_cmd->parsed()) return run_import(import_options);
+    if (export_cmd->parsed()) return run_export(export_options);
   } catch (const SpecError& e) {
     std::cerr << e.what() << "\n";
     return 2;

@@ -1,0 +1,44 @@
+#include <iostream>
+#include <stdexcept>
+
+#include "cli/commands.hpp"
+#include "common/atomic_file.hpp"
+#include "interop/interop.hpp"
+#include "spec/spec_loader.hpp"
+
+namespace flcgen {
+namespace {
+
+// "NAME=heading_error": which simulator signal an imported input stands for.
+void apply_role(Spec& spec, const std::string& assignment) {
+  const size_t equals = assignment.find('=');
+  const std::string name = assignment.substr(0, equals);
+  const std::string role = equals == std::string::npos ? "" : assignment.substr(equals + 1);
+  const int input = spec.input_with_name(name);
+  if (equals == std::string::npos || (role != "heading_error" && role != "velocity"))
+    throw std::invalid_argument("--role " + assignment + ": expected NAME=heading_error or NAME=velocity");
+  if (input < 0) {
+    std::string names;
+    for (const InputVariable& in : spec.inputs) names += (names.empty() ? "" : ", ") + in.name;
+    throw std::invalid_argument("--role " + assignment + ": the controller has no input '" + name + "'; expected one of " +
+                                names);
+  }
+  spec.inputs[static_cast<size_t>(input)].role = role == "heading_error" ? InputRole::kHeadingError : InputRole::kVelocity;
+}
+
+}  // namespace
+
+int run_import(const ImportOptions& options) {
+  std::optional<interop::Format> format;
+  if (!options.from.empty()) format = interop::format_from_name(options.from);
+  Spec spec = interop::import_file(options.input_path, format);
+  for (const std::string& role : options.roles) apply_role(spec, role);
+  validate_spec(spec);  // the same checks as loading the written file, located in the source file
+  write_file_atomically(options.output_path, interop::spec_to_yaml(spec));
+  std::cout << options.input_path << ": " << spec.inputs.size() << " inputs, " << spec.output.terms.size() << " "
+            << output_kind_name(spec.output.kind) << " output terms, " << spec.rules.size() << " rules -> "
+            << options.output_path << "\n";
+  return 0;
+}
+
+}  // namespace flcgen

@@ -1,0 +1,84 @@
+#include "interop/interop.hpp"
+
+#include <algorithm>
+#include <cctype>
+
+#include "common/atomic_file.hpp"
+#include "interop/interop_detail.hpp"
+
+namespace flcgen::interop {
+
+const char* format_name(Format format) {
+  switch (format) {
+    case Format::kFis: return "fis";
+    case Format::kFll: return "fll";
+    case Format::kFcl: return "fcl";
+  }
+  return "?";
+}
+
+std::optional<Format> format_from_name(const std::string& name) {
+  for (Format format : {Format::kFis, Format::kFll, Format::kFcl})
+    if (name == format_name(format)) return format;
+  return std::nullopt;
+}
+
+Format format_of_path(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  const size_t dot = path.find_last_of('.');
+  if (dot != std::string::npos && (slash == std::string::npos || dot > slash)) {
+    std::string extension = path.substr(dot + 1);
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (const std::optional<Format> format = format_from_name(extension)) return *format;
+  }
+  throw SpecError({path, 0, 0}, "cannot tell the format from the file name; expected a .fis, .fll or .fcl extension "
+                                "(or say which with --from / --to)");
+}
+
+Spec import_text(const std::string& text, const std::string& path, Format format) {
+  Spec spec;
+  switch (format) {
+    case Format::kFis: spec = detail::read_fis(text, path); break;
+    case Format::kFll: spec = detail::read_fll(text, path); break;
+    case Format::kFcl: spec = detail::read_fcl(text, path); break;
+  }
+  spec.source_path = path;
+  spec.prefix = spec.name;
+  spec.robot = detail::placeholder_robot();
+  spec.guidance = detail::placeholder_guidance();
+  return spec;
+}
+
+Spec import_file(const std::string& path, std::optional<Format> format) {
+  const Format chosen = format ? *format : format_of_path(path);
+  return import_text(read_file(path), path, chosen);
+}
+
+std::string export_text(const Spec& spec, Format format) {
+  switch (format) {
+    case Format::kFis: return detail::write_fis(spec);
+    case Format::kFll: return detail::write_fll(spec);
+    case Format::kFcl: return detail::write_fcl(spec);
+  }
+  return "";
+}
+
+namespace detail {
+
+Robot placeholder_robot() {
+  Robot robot;
+  robot.wheel_radius_m = 0.075;
+  robot.track_width_m = 0.40;
+  robot.wheel_speed_limit_radps = 30.0;
+  return robot;
+}
+
+Guidance placeholder_guidance() {
+  Guidance guidance;
+  guidance.lookahead_time_s = 0.5;
+  return guidance;
+}
+
+}  // namespace detail
+}  // namespace flcgen::interop
