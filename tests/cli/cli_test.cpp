@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
 #include <array>
 #include <cstdlib>
 #include <filesystem>
@@ -218,6 +219,32 @@ TEST(CliSimulate, JsonFiguresAreTheInProcessSimulation) {
   EXPECT_EQ(speeds[0].at("speed_mps").get<double>(), 0.3);
   EXPECT_EQ(speeds[1].at("speed_mps").get<double>(), 0.6);
   EXPECT_EQ(speeds[2].at("speed_mps").get<double>(), 1.2);
+}
+
+// Any controller whose inputs have the heading_error and velocity roles simulates: smooth terms,
+// linear consequents with OR rules, Mamdani sets. The figures are the in-process ones.
+TEST(CliSimulate, SmoothLinearAndMamdaniControllersSimulate) {
+  for (const char* example : {"gaussian_heading", "sigmoid_linear_or", "mamdani_heading", "mamdani_smooth"}) {
+    SCOPED_TRACE(example);
+    TempDir dir;
+    const std::string spec_path = std::string(FLCGEN_SOURCE_DIR) + "/specs/examples/" + example + ".yaml";
+    const CommandResult run = test_support::run_flcgen(
+        dir, "simulate " + quoted(spec_path) + " --scenario " + quoted(kPaperScenario) + " --json");
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const nlohmann::json json = nlohmann::json::parse(run.out);
+    const Spec spec = load_spec(spec_path);
+    const Engine engine(spec);
+    const auto controller = [&engine](const double* inputs) { return engine.evaluate(inputs); };
+    const std::vector<SpeedResult> expected =
+        run_experiment(spec, controller, load_scenario(kPaperScenario).path, ExperimentOptions{});
+    ASSERT_EQ(json.at("speeds").size(), expected.size());
+    for (size_t k = 0; k < expected.size(); ++k) {
+      const double rmse_y = json.at("speeds")[k].at("rmse_y_m").get<double>();
+      EXPECT_EQ(rmse_y, expected[k].statistics.mean.rmse_y_m);
+      EXPECT_TRUE(std::isfinite(rmse_y));
+      EXPECT_LT(rmse_y, 2.0);  // it follows the path, if not well at every speed
+    }
+  }
 }
 
 TEST(CliSimulate, CsvWritesOneTracePerSpeedWithTheDocumentedHeader) {
