@@ -29,6 +29,10 @@ set(FLCGEN_EMBEDDED
   verify_host.cpp=${CMAKE_CURRENT_SOURCE_DIR}/templates/verify_host.cpp.mustache
   fixed_model.hpp=${CMAKE_CURRENT_SOURCE_DIR}/generator/fixed_point/fixed_model.hpp
   flc_float.c=${CMAKE_CURRENT_SOURCE_DIR}/templates/flc_float.c.mustache
+  flc.v=${CMAKE_CURRENT_SOURCE_DIR}/templates/flc.v.mustache
+  flc_cut.v=${CMAKE_CURRENT_SOURCE_DIR}/templates/flc_cut.v.mustache
+  verify_verilator.cpp=${CMAKE_CURRENT_SOURCE_DIR}/templates/verify_verilator.cpp.mustache
+  verify_iverilog_tb.v=${CMAKE_CURRENT_SOURCE_DIR}/templates/verify_iverilog_tb.v.mustache
   target/startup_cortex_m4.c=${CMAKE_CURRENT_SOURCE_DIR}/generator/verify/target/startup_cortex_m4.c
   target/target_harness.c=${CMAKE_CURRENT_SOURCE_DIR}/generator/verify/target/target_harness.c
   target/mps2_an386.ld=${CMAKE_CURRENT_SOURCE_DIR}/generator/verify/target/mps2_an386.ld
@@ -76,6 +80,7 @@ add_library(flcgen_core STATIC
   generator/emitter/template_render.cpp
   generator/emitter/c_emitter.cpp
   generator/emitter/float_baseline.cpp
+  generator/emitter/verilog_emitter.cpp
   generator/verify/cortex_m4_timing.cpp
   generator/verify/instruction_count.cpp
   generator/verify/target_runner.cpp
@@ -83,6 +88,7 @@ add_library(flcgen_core STATIC
   generator/verify/host_check.cpp
   generator/verify/accuracy.cpp
   generator/verify/target_check.cpp
+  generator/verify/verilog_check.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_files.cpp
   tuning/simulator/path.cpp
   tuning/simulator/simulator.cpp

@@ -36,6 +36,7 @@ build/flcgen simulate "$tuned" --scenario "$paper" --plant realistic --trials 30
 
 step "flcgen generate $tuned"
 build/flcgen generate "$tuned" -o "$out/generated"
+build/flcgen generate "$tuned" --target verilog -o "$out/generated"  # nv_flc.v beside the C (docs/fpga.md)
 if diff -r -q "$out/generated" generated/nguyen_vu_2021 > /dev/null; then
   echo "sources: byte-identical to the committed generated/nguyen_vu_2021/"
 else
@@ -44,5 +45,7 @@ fi
 
 step "flcgen verify $tuned"
 build/flcgen verify "$tuned" --scenario "$paper" --scenario "$validation" --report "$out/verify.json"
+step "flcgen verify $tuned --target verilog (Verilator and Icarus Verilog against the host model)"
+build/flcgen verify "$tuned" --target verilog --report "$out/verify_verilog.json"
 echo
-echo "outputs in $out/ (plots, tune_plots, tuned spec and report, generated sources, verify.json)"
+echo "outputs in $out/ (plots, tune_plots, tuned spec and report, generated sources, verify.json, verify_verilog.json)"

@@ -57,6 +57,8 @@ int run_tune(const TuneOptions& options);
 struct GenerateOptions {
   std::string spec_path;
   std::string output_dir;
+  std::string target = "c";  // or "verilog": <prefix>_flc.v and the host model
+  int latency = 0;           // verilog: clocks from input to output; 0: every stage registered
   bool dump_resolved = false;
   bool quiet = false;
 };
@@ -71,6 +73,9 @@ struct VerifyOptions {
   int threads = 0;
   bool json = false;
   std::string report_path;
+  std::string target = "c";              // or "verilog": Verilator and Icarus Verilog against the host model
+  int latency = 0;                       // verilog: as for generate
+  long verilog_vectors = 10'000'000;     // verilog: vectors simulated by Verilator
 };
 int run_verify(const VerifyOptions& options);
 

@@ -5,6 +5,7 @@
 #include "common/atomic_file.hpp"
 #include "common/sha256.hpp"
 #include "emitter/c_emitter.hpp"
+#include "emitter/verilog_emitter.hpp"
 #include "fixed_point/resolved_model.hpp"
 #include "spec/spec_loader.hpp"
 
@@ -18,14 +19,23 @@ int run_generate(const GenerateOptions& options) {
     if (options.output_dir.empty()) return 0;
   }
   if (options.output_dir.empty()) throw std::invalid_argument("generate: -o DIR is required (or --dump-resolved)");
+  if (options.target != "verilog" && options.latency != 0)
+    throw std::invalid_argument("generate: --latency applies to --target verilog only");
   // Render everything before writing anything: an error leaves the folder as it was.
-  const std::vector<GeneratedFile> files = emit_c_sources(model, spec);
+  const std::vector<GeneratedFile> files =
+      options.target == "verilog" ? emit_verilog_sources(model, spec, {options.latency}) : emit_c_sources(model, spec);
   ensure_directory(options.output_dir);
   for (const GeneratedFile& file : files) write_file_atomically(options.output_dir + "/" + file.name, file.contents);
-  if (!options.quiet)
+  if (!options.quiet && options.target == "verilog") {
+    const VerilogPipeline pipeline = verilog_pipeline(model, {options.latency});
+    std::cerr << "generate: " << options.output_dir << "/{" << files[0].name << ", " << files[1].name << "}: latency "
+              << pipeline.latency << " clocks (" << pipeline.min_latency << " to " << pipeline.max_latency
+              << " with --latency), one result per clock, " << model.table.size() << "-entry table\n";
+  } else if (!options.quiet) {
     std::cerr << "generate: " << options.output_dir << "/{" << files[0].name << ", " << files[1].name << ", "
               << files[2].name << "}: " << model.table.size() << "-entry table (" << model.table_bytes() << " bytes), "
               << model.grid_reason << "\n";
+  }
   return 0;
 }
 

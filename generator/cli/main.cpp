@@ -68,6 +68,10 @@ int main(int argc, char** argv) {
   CLI::App* generate_cmd = app.add_subcommand("generate", "Write fixed-point C for the STM32F407 and its host model");
   generate_cmd->add_option("spec", generate.spec_path, "Controller spec (YAML), tuned or not")->required();
   generate_cmd->add_option("-o,--output", generate.output_dir, "Folder for <prefix>_flc.{h,c} and <prefix>_flc_model.hpp");
+  generate_cmd->add_option("--target", generate.target, "c (default) or verilog: <prefix>_flc.v and the host model")
+      ->check(CLI::IsMember({"c", "verilog"}));
+  generate_cmd->add_option("--latency", generate.latency, "verilog: pipeline latency in clocks (default: every stage registered)")
+      ->check(CLI::Range(1, 16));
   generate_cmd->add_flag("--dump-resolved", generate.dump_resolved, "Print the resolved fixed-point model (JSON)");
   generate_cmd->add_flag("-q,--quiet", generate.quiet, "No summary on standard error");
 
@@ -82,6 +86,12 @@ int main(int argc, char** argv) {
   verify_cmd->add_option("--threads", verify.threads, "Threads (0: one per core)")->check(CLI::NonNegativeNumber);
   verify_cmd->add_flag("--json", verify.json, "Print the JSON report instead of the summary");
   verify_cmd->add_option("--report", verify.report_path, "Also write the JSON report to this file");
+  verify_cmd->add_option("--target", verify.target, "c (default) or verilog: simulate <prefix>_flc.v against the host model")
+      ->check(CLI::IsMember({"c", "verilog"}));
+  verify_cmd->add_option("--latency", verify.latency, "verilog: pipeline latency in clocks, as for generate")
+      ->check(CLI::Range(1, 16));
+  verify_cmd->add_option("--vectors", verify.verilog_vectors, "verilog: vectors simulated by Verilator")
+      ->check(CLI::Range(1000L, 5'000'000'000L));
 
   ImportOptions import_options;
   CLI::App* import_cmd = app.add_subcommand("import", "Read a MATLAB .fis, fuzzylite .fll or IEC 61131-7 .fcl controller");

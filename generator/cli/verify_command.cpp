@@ -8,12 +8,14 @@
 #include "common/number_format.hpp"
 #include "common/sha256.hpp"
 #include "emitter/c_emitter.hpp"
+#include "emitter/verilog_emitter.hpp"
 #include "fixed_point/resolved_model.hpp"
 #include "spec/spec_loader.hpp"
 #include "verify/accuracy.hpp"
 #include "verify/host_check.hpp"
 #include "verify/target_check.hpp"
 #include "verify/toolchain.hpp"
+#include "verify/verilog_check.hpp"
 
 namespace flcgen {
 namespace {
@@ -26,11 +28,39 @@ nlohmann::ordered_json metrics_json(const TrackingMetrics& m) {
   return {{"rmse_x_m", m.rmse_x_m}, {"rmse_y_m", m.rmse_y_m}, {"rmse_omega_radps", m.rmse_omega_radps}};
 }
 
+// --target verilog: the module against the host model in Verilator and Icarus Verilog.
+int run_verify_verilog(const VerifyOptions& options, const Spec& spec, const ResolvedModel& model) {
+  const VerilogOptions verilog{options.latency};
+  const VerilogPipeline pipeline = verilog_pipeline(model, verilog);
+  const TempFolder folder("verify-verilog");
+  for (const GeneratedFile& file : emit_verilog_sources(model, spec, verilog))
+    write_file_atomically(folder.path() + "/" + file.name, file.contents);
+  const VerilogCheckResult result = run_verilog_check(model, pipeline, folder.path(),
+                                                      static_cast<std::uint64_t>(options.verilog_vectors), 20000);
+  nlohmann::ordered_json report;
+  report["spec"] = options.spec_path;
+  report["spec_sha256"] = model.spec_sha256;
+  report["flcgen_version"] = model.generator_version;
+  report["target"] = "verilog";
+  report["vectors"] = result.vectors;
+  report["mismatches"] = result.mismatches;
+  report["verilog"] = verilog_check_json(result);
+  report["passed"] = result.passed();
+  if (!options.report_path.empty()) write_file_atomically(options.report_path, report.dump(2) + "\n");
+  if (options.json)
+    std::cout << report.dump(2) << "\n";
+  else
+    std::cout << verilog_check_summary(result) << "\n" << (result.passed() ? "verify: all checks passed\n" : "verify: FAILED\n");
+  return result.passed() ? 0 : 1;
+}
+
 }  // namespace
 
 int run_verify(const VerifyOptions& options) {
   const Spec spec = load_spec(options.spec_path);
   const ResolvedModel model = resolve_fixed_point(spec, sha256_hex(read_file(options.spec_path)));
+  if (options.target == "verilog") return run_verify_verilog(options, spec, model);
+  if (options.latency != 0) throw std::invalid_argument("verify: --latency applies to --target verilog only");
   std::vector<Scenario> scenarios;
   for (const std::string& path : options.scenario_paths) scenarios.push_back(load_scenario(path));
 
