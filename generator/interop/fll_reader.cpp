@@ -303,15 +303,7 @@ class FllReader {
         cursor_.fail(term, "hedge '" + term.text + "' is not supported; expected a term of input '" + variable.text + "'");
       if (term.kind != Token::Kind::kWord) cursor_.expected(term, "a term of input '" + variable.text + "'");
       cursor_.next();
-      const int index = spec_.inputs[static_cast<size_t>(input)].term_index(term.text);
-      if (index < 0) {
-        std::string names;
-        for (const Term& t : spec_.inputs[static_cast<size_t>(input)].terms) names += (names.empty() ? "" : ", ") + t.name;
-        cursor_.fail(term, "unknown term '" + term.text + "' of input '" + variable.text + "'; expected one of " + names);
-      }
-      if (rule.antecedent[static_cast<size_t>(input)] != Rule::kAnyTerm)
-        cursor_.fail(variable, "rule tests input '" + variable.text + "' twice; expected each input once");
-      rule.antecedent[static_cast<size_t>(input)] = index;
+      add_antecedent(cursor_, spec_, rule, input, variable, term);
       const Token join = cursor_.peek();
       if (join.is_word("then")) {
         cursor_.next();

@@ -163,4 +163,18 @@ std::string fuzzylite_term_text(const Term& term, double range_min, double range
   return "";
 }
 
+void add_antecedent(const TokenCursor& cursor, const Spec& spec, Rule& rule, int input, const Token& variable,
+                    const Token& term) {
+  const InputVariable& in = spec.inputs[static_cast<size_t>(input)];
+  const int index = in.term_index(term.text);
+  if (index < 0) {
+    std::string names;
+    for (const Term& t : in.terms) names += (names.empty() ? "" : ", ") + t.name;
+    cursor.fail(term, "unknown term '" + term.text + "' of input '" + variable.text + "'; expected one of " + names);
+  }
+  if (rule.antecedent[static_cast<size_t>(input)] != Rule::kAnyTerm)
+    cursor.fail(variable, "rule tests input '" + variable.text + "' twice; expected each input once");
+  rule.antecedent[static_cast<size_t>(input)] = index;
+}
+
 }  // namespace flcgen::interop::detail

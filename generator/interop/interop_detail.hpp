@@ -31,6 +31,11 @@ std::string file_stem(const std::string& path);
 // one term (max) gives what flcgen's per-rule sum gives.
 bool consequents_unique(const Spec& spec);
 
+// Records "variable is term" in a rule being read (.fll and .fcl rules name their terms): an
+// unknown term, or a second test of the same input, is an error at the token.
+void add_antecedent(const TokenCursor& cursor, const Spec& spec, Rule& rule, int input, const Token& variable,
+                    const Token& term);
+
 // A term written as a fuzzylite class, "Class p1 p2 ..." (FLL, and fuzzylite's FCL dialect).
 struct FuzzyliteTerm {
   enum class Kind { kShape, kConstant, kLinear } kind = Kind::kShape;
