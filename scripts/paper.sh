@@ -34,6 +34,12 @@ step "flcgen simulate the tuned controller"
 build/flcgen simulate "$tuned" --scenario "$paper"
 build/flcgen simulate "$tuned" --scenario "$paper" --plant realistic --trials 30
 
+step "flcgen export $tuned (MATLAB .fis, fuzzylite .fll, IEC 61131-7 .fcl: docs/interop.md)"
+mkdir -p "$out/exported"
+for format in fis fll fcl; do
+  build/flcgen export "$tuned" -o "$out/exported/nguyen_vu_2021.tuned.$format"
+done
+
 step "flcgen generate $tuned"
 build/flcgen generate "$tuned" -o "$out/generated"
 build/flcgen generate "$tuned" --target verilog -o "$out/generated"  # nv_flc.v beside the C (docs/fpga.md)
@@ -48,4 +54,4 @@ build/flcgen verify "$tuned" --scenario "$paper" --scenario "$validation" --repo
 step "flcgen verify $tuned --target verilog (Verilator and Icarus Verilog against the host model)"
 build/flcgen verify "$tuned" --target verilog --report "$out/verify_verilog.json"
 echo
-echo "outputs in $out/ (plots, tune_plots, tuned spec and report, generated sources, verify.json, verify_verilog.json)"
+echo "outputs in $out/ (plots, tune_plots, tuned spec and report, exported .fis/.fll/.fcl, generated sources, verify.json, verify_verilog.json)"
