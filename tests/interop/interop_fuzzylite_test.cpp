@@ -21,9 +21,12 @@
 
 #include "fuzzy/engine.hpp"
 #include "interop_cases.hpp"
+#include "oracle/fuzzylite_bridge.hpp"
 
 namespace flcgen::interop_test {
 namespace {
+
+using oracle::ScopedMachEps;
 
 using interop::Format;
 
@@ -40,16 +43,6 @@ std::unique_ptr<fl::Engine> fuzzylite_engine(const std::string& text, Format for
   return nullptr;
 }
 
-class ScopedMachEps {
- public:
-  explicit ScopedMachEps(double macheps) : saved_(fl::fuzzylite::macheps()) { fl::fuzzylite::setMachEps(macheps); }
-  ~ScopedMachEps() { fl::fuzzylite::setMachEps(saved_); }
-  ScopedMachEps(const ScopedMachEps&) = delete;
-  ScopedMachEps& operator=(const ScopedMachEps&) = delete;
-
- private:
-  double saved_;
-};
 
 std::vector<double> edges(const InputVariable& input) {
   std::vector<double> points = {input.min, input.max};

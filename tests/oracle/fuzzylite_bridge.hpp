@@ -70,4 +70,18 @@ class FuzzyliteController {
   fl::OutputVariable* output_ = nullptr;  // owned by engine_
 };
 
+// fuzzylite's comparison tolerance (fl::fuzzylite::macheps, 1e-6 by default) for one scope:
+// with it, fuzzylite snaps x onto a breakpoint less than 1e-6 away and drops rules that fire
+// below 1e-6, which every Gaussian-like term does somewhere.
+class ScopedMachEps {
+ public:
+  explicit ScopedMachEps(double macheps) : saved_(fl::fuzzylite::macheps()) { fl::fuzzylite::setMachEps(macheps); }
+  ~ScopedMachEps() { fl::fuzzylite::setMachEps(saved_); }
+  ScopedMachEps(const ScopedMachEps&) = delete;
+  ScopedMachEps& operator=(const ScopedMachEps&) = delete;
+
+ private:
+  double saved_;
+};
+
 }  // namespace flcgen::oracle

@@ -46,6 +46,8 @@
 namespace flcgen {
 namespace {
 
+using oracle::ScopedMachEps;
+
 constexpr double kTolerance = 1e-9;           // max |flcgen - fuzzylite|, in the output's unit
 constexpr double kBreakpointMargin = 1e-5;    // in the input's unit: ten times fuzzylite's 1e-6
 constexpr double kWeakFiringMargin = 1e-5;    // firing strength: ten times fuzzylite's 1e-6
@@ -130,18 +132,6 @@ std::string scientific(double value) {
   return text;
 }
 
-// fuzzylite's comparison tolerance for one test; gtest_discover_tests runs each test in a process
-// of its own, and the guard restores the default anyway.
-class ScopedMachEps {
- public:
-  explicit ScopedMachEps(double macheps) : saved_(fl::fuzzylite::macheps()) { fl::fuzzylite::setMachEps(macheps); }
-  ~ScopedMachEps() { fl::fuzzylite::setMachEps(saved_); }
-  ScopedMachEps(const ScopedMachEps&) = delete;
-  ScopedMachEps& operator=(const ScopedMachEps&) = delete;
-
- private:
-  double saved_;
-};
 
 // A seeded uniform stream that is the same on every standard library.
 class Uniform {

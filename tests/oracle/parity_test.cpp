@@ -43,6 +43,7 @@
 
 #include "fuzzy/engine.hpp"
 #include "interop/interop.hpp"
+#include "oracle/fuzzylite_bridge.hpp"
 #include "oracle/octave_runner.hpp"
 #include "spec/source_location.hpp"
 #include "spec/spec_loader.hpp"
@@ -50,6 +51,8 @@
 
 namespace flcgen {
 namespace {
+
+using oracle::ScopedMachEps;
 
 namespace fs = std::filesystem;
 using interop::Format;
@@ -99,19 +102,6 @@ std::string scientific(double value) {
   return text;
 }
 
-// fuzzylite's comparison tolerance (fl::fuzzylite::macheps, 1e-6 by default) set to 0 for the
-// test: with it, fuzzylite snaps x onto a breakpoint less than 1e-6 away and drops the rules that
-// fire below 1e-6, which every Gaussian-like term does somewhere (tests/oracle/oracle_test.cpp).
-class ScopedMachEps {
- public:
-  explicit ScopedMachEps(double macheps) : saved_(fl::fuzzylite::macheps()) { fl::fuzzylite::setMachEps(macheps); }
-  ~ScopedMachEps() { fl::fuzzylite::setMachEps(saved_); }
-  ScopedMachEps(const ScopedMachEps&) = delete;
-  ScopedMachEps& operator=(const ScopedMachEps&) = delete;
-
- private:
-  double saved_;
-};
 
 // ---------------------------------------------------------------------------------------------
 // Points
