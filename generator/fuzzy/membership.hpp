@@ -46,6 +46,10 @@ inline double z_curve(double start, double end, double x) {
 
 }  // namespace membership_detail
 
+// The smooth shapes' membership (below), kept out of line so the engine's inner loop inlines only
+// the four breakpoint shapes.
+double smooth_membership(const Term& term, double x);
+
 // The degree of membership of x in a term, in [0, 1].
 //   triangle (a, b, c):       0 for x < a or x > c; (x-a)/(b-a) on [a, b); 1 at b; (c-x)/(c-b) on (b, c]
 //   trapezoid (a, b, c, d):   0 outside [a, d]; (x-a)/(b-a) on [a, b); 1 on [b, c]; (d-x)/(d-c) on (c, d]
@@ -65,7 +69,6 @@ inline double z_curve(double start, double end, double x) {
 //   pi_shape (a, b, c, d):          s_shape(a, b) * z_shape(c, d)
 // A NaN input gives NaN for every shape.
 inline double membership(const Term& term, double x) {
-  namespace d = membership_detail;
   const auto& p = term.points;
   switch (term.shape) {
     case Shape::kTriangle:
@@ -86,20 +89,7 @@ inline double membership(const Term& term, double x) {
       if (x >= p[1]) return 1.0;  // tested first: on a vertical edge (a == b) x = b is in the top
       if (x <= p[0]) return 0.0;
       return (x - p[0]) / (p[1] - p[0]);
-    case Shape::kGaussian: return d::gaussian(p[0], p[1], x);
-    case Shape::kGaussian2: {
-      if (x != x) return x;
-      const double left = x < p[0] ? d::gaussian(p[0], p[1], x) : 1.0;
-      const double right = x > p[2] ? d::gaussian(p[2], p[3], x) : 1.0;
-      return left * right;
-    }
-    case Shape::kBell: return 1.0 / (1.0 + std::pow(std::fabs((x - p[0]) / p[1]), 2.0 * p[2]));
-    case Shape::kSigmoid: return d::logistic(p[1], p[0], x);
-    case Shape::kSigmoidDifference: return std::fabs(d::logistic(p[1], p[0], x) - d::logistic(p[2], p[3], x));
-    case Shape::kSigmoidProduct: return d::logistic(p[1], p[0], x) * d::logistic(p[2], p[3], x);
-    case Shape::kZShape: return x != x ? x : d::z_curve(p[0], p[1], x);
-    case Shape::kSShape: return x != x ? x : d::s_curve(p[0], p[1], x);
-    case Shape::kPiShape: return x != x ? x : d::s_curve(p[0], p[1], x) * d::z_curve(p[2], p[3], x);
+    default: return smooth_membership(term, x);  // out of line: the breakpoint shapes stay small
   }
   return 0.0;
 }
