@@ -287,12 +287,7 @@ class FclReader {
       if (variable.is_symbol("(")) cursor_.fail(variable, "parentheses in rules are not supported; expected 'input IS term'");
       if (variable.kind != Token::Kind::kWord) cursor_.expected(variable, "an input variable");
       cursor_.next();
-      const int input = spec_.input_with_name(variable.text);
-      if (input < 0) {
-        std::string names;
-        for (const InputVariable& in : spec_.inputs) names += (names.empty() ? "" : ", ") + in.name;
-        cursor_.fail(variable, "unknown input variable '" + variable.text + "'; expected one of " + names);
-      }
+      const int input = rule_input(cursor_, spec_, variable);
       expect_keyword("IS");
       const Token term = cursor_.peek();
       if (is_keyword(term, "NOT"))

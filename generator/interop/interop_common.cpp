@@ -163,6 +163,16 @@ std::string fuzzylite_term_text(const Term& term, double range_min, double range
   return "";
 }
 
+int rule_input(const TokenCursor& cursor, const Spec& spec, const Token& variable) {
+  const int input = spec.input_with_name(variable.text);
+  if (input < 0) {
+    std::string names;
+    for (const InputVariable& in : spec.inputs) names += (names.empty() ? "" : ", ") + in.name;
+    cursor.fail(variable, "unknown input variable '" + variable.text + "'; expected one of " + names);
+  }
+  return input;
+}
+
 void add_antecedent(const TokenCursor& cursor, const Spec& spec, Rule& rule, int input, const Token& variable,
                     const Token& term) {
   const InputVariable& in = spec.inputs[static_cast<size_t>(input)];

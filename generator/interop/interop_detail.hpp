@@ -31,6 +31,9 @@ std::string file_stem(const std::string& path);
 // one term (max) gives what flcgen's per-rule sum gives.
 bool consequents_unique(const Spec& spec);
 
+// The index of the input a rule being read names; an unknown name is an error at the token.
+int rule_input(const TokenCursor& cursor, const Spec& spec, const Token& variable);
+
 // Records "variable is term" in a rule being read (.fll and .fcl rules name their terms): an
 // unknown term, or a second test of the same input, is an error at the token.
 void add_antecedent(const TokenCursor& cursor, const Spec& spec, Rule& rule, int input, const Token& variable,
