@@ -16,6 +16,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(NLOPT_CXX REQUIRED IMPORTED_TARGET nlopt_cxx)  # the C++ build of NLopt
 pkg_check_modules(UNICORN REQUIRED IMPORTED_TARGET unicorn)  # instruction counts on the Cortex-M4
+pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)  # formulas: function terms, expressions
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
@@ -61,9 +62,11 @@ add_library(flcgen_core STATIC
   generator/spec/source_location.cpp
   generator/spec/spec.cpp
   generator/spec/spec_loader.cpp
+  generator/spec/rule_text.cpp
   generator/spec/tuning_section.cpp
   generator/spec/fixed_point_section.cpp
   generator/fuzzy/membership.cpp
+  generator/fuzzy/formula.cpp
   generator/fuzzy/engine.cpp
   generator/interop/text_scanner.cpp
   generator/interop/interop_common.cpp
@@ -102,7 +105,7 @@ add_library(flcgen_core STATIC
 )
 target_include_directories(flcgen_core PUBLIC generator tuning)
 target_link_libraries(flcgen_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json PkgConfig::NLOPT_CXX
-                      Threads::Threads OpenSSL::Crypto PkgConfig::UNICORN)
+                      Threads::Threads OpenSSL::Crypto PkgConfig::UNICORN PkgConfig::MUPARSER)
 target_compile_definitions(flcgen_core PUBLIC FLCGEN_VERSION="${PROJECT_VERSION}")
 flcgen_strict_warnings(flcgen_core)
 

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libnlopt-cxx-dev libyaml-cpp-dev libcli11-dev libkainjow-mustache-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libfuzzylite-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libfuzzylite-dev fuzzylite libmuparser-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi
   qemu-system-arm libunicorn-dev
   nlohmann-json3-dev libssl-dev gnuplot-nox cppcheck

@@ -11,20 +11,27 @@
 namespace flcgen {
 namespace {
 
+// The input names, then the output names.
 std::string header_line(const Spec& spec) {
   std::string out;
   for (const InputVariable& input : spec.inputs) out += input.name + ",";
-  return out + spec.output.name + "\n";
+  for (size_t o = 0; o < spec.outputs.size(); ++o) out += (o ? "," : "") + spec.outputs[o].name;
+  return out + "\n";
 }
 
-void append_row(std::string& out, const std::vector<double>& x, double y) {
+// A value as the CSV holds it: %.17g, which reads back as the same double, and "nan" for NaN.
+void append_cell(std::string& out, double v, char end) {
   char cell[40];
-  for (double v : x) {
-    std::snprintf(cell, sizeof cell, "%.17g,", v);
-    out += cell;
-  }
-  std::snprintf(cell, sizeof cell, "%.17g\n", y);
+  if (v != v)
+    std::snprintf(cell, sizeof cell, "nan%c", end);
+  else
+    std::snprintf(cell, sizeof cell, "%.17g%c", v, end);
   out += cell;
+}
+
+void append_row(std::string& out, const std::vector<double>& x, const std::vector<double>& y) {
+  for (double v : x) append_cell(out, v, ',');
+  for (size_t o = 0; o < y.size(); ++o) append_cell(out, y[o], o + 1 == y.size() ? '\n' : ',');
 }
 
 // Reads a CSV whose header names the spec's inputs (in any order); extra columns are an error.
@@ -52,7 +59,8 @@ std::vector<std::vector<double>> read_points(const std::string& path, const Spec
       for (size_t c = 0; c < cells.size(); ++c) {
         int found = -1;
         for (size_t i = 0; i < spec.inputs.size(); ++i)
-          if (spec.inputs[i].name == cells[c]) found = static_cast<int>(i);
+          if (spec.inputs[i].name == cells[c] || (!spec.inputs[i].label.empty() && spec.inputs[i].label == cells[c]))
+            found = static_cast<int>(i);
         if (found < 0)
           throw SpecError({path, line_number, columns[c]}, "column '" + cells[c] + "' is not an input of the spec");
         for (int seen : column_to_input)
@@ -87,8 +95,15 @@ int run_eval(const EvalOptions& options) {
   const Spec spec = load_spec(options.spec_path);
   const Engine engine(spec);
   std::string out = header_line(spec);
+  // Points are evaluated in order, each after the one before, as fuzzylite evaluates them: an
+  // output that keeps its previous value (lock_previous) sees the row above.
+  EngineState state = engine.initial_state();
+  std::vector<double> y(spec.outputs.size());
   if (!options.points_path.empty()) {
-    for (const std::vector<double>& x : read_points(options.points_path, spec)) append_row(out, x, engine.evaluate(x.data()));
+    for (const std::vector<double>& x : read_points(options.points_path, spec)) {
+      engine.evaluate(x.data(), y.data(), &state);
+      append_row(out, x, y);
+    }
   } else {
     const int n = options.grid > 0 ? options.grid : 21;
     std::vector<int> pick(spec.inputs.size(), 0);
@@ -96,7 +111,8 @@ int run_eval(const EvalOptions& options) {
     for (;;) {
       for (size_t i = 0; i < x.size(); ++i)
         x[i] = spec.inputs[i].min + (spec.inputs[i].max - spec.inputs[i].min) * pick[i] / (n - 1);
-      append_row(out, x, engine.evaluate(x.data()));
+      engine.evaluate(x.data(), y.data(), &state);
+      append_row(out, x, y);
       size_t i = x.size();
       while (i > 0 && ++pick[i - 1] == n) pick[--i] = 0;
       if (i == 0) break;

@@ -33,11 +33,17 @@ int run_import(const ImportOptions& options) {
   if (!options.from.empty()) format = interop::format_from_name(options.from);
   Spec spec = interop::import_file(options.input_path, format);
   for (const std::string& role : options.roles) apply_role(spec, role);
+  if (!options.roles.empty()) {
+    // The robot simulator drives the paper's robot: the formats have no place for one.
+    spec.robot = interop::placeholder_robot();
+    spec.guidance = interop::placeholder_guidance();
+  }
   validate_spec(spec);  // the same checks as loading the written file, located in the source file
+  for (const auto& [where, note] : spec.import_notes) std::cerr << where.str() << ": note: " << note << "\n";
   write_file_atomically(options.output_path, interop::spec_to_yaml(spec));
-  std::cout << options.input_path << ": " << spec.inputs.size() << " inputs, " << spec.output.terms.size() << " "
-            << output_kind_name(spec.output.kind) << " output terms, " << spec.rules.size() << " rules -> "
-            << options.output_path << "\n";
+  std::cout << options.input_path << ": " << spec.inputs.size() << " inputs, " << spec.outputs.size() << " output"
+            << (spec.outputs.size() == 1 ? "" : "s") << ", " << spec.rules.size() << " rules (" << semantics_name(spec.semantics)
+            << " semantics) -> " << options.output_path << "\n";
   return 0;
 }
 

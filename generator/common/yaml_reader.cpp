@@ -1,5 +1,7 @@
 #include "common/yaml_reader.hpp"
 
+#include <cctype>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -109,6 +111,18 @@ double YamlValue::as_number() const {
   return value;
 }
 
+double YamlValue::as_real(bool allow_nan, bool allow_infinite) const {
+  if (!node_.IsScalar()) fail("expected a number, got " + describe(node_));
+  std::string text = node_.Scalar();
+  for (char& ch : text) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (allow_nan && (text == "nan" || text == ".nan")) return std::nan("");
+  if (allow_infinite) {
+    if (text == "inf" || text == ".inf" || text == "+inf" || text == "+.inf") return HUGE_VAL;
+    if (text == "-inf" || text == "-.inf") return -HUGE_VAL;
+  }
+  return as_number();
+}
+
 int YamlValue::as_integer() const {
   if (!node_.IsScalar()) fail("expected an integer, got " + describe(node_));
   try {
@@ -143,6 +157,10 @@ std::string YamlValue::as_identifier() const {
 }
 
 std::string YamlValue::as_choice(std::initializer_list<const char*> choices) const {
+  return as_choice(std::vector<const char*>(choices));
+}
+
+std::string YamlValue::as_choice(const std::vector<const char*>& choices) const {
   const std::string text = node_.IsScalar() ? node_.Scalar() : std::string();
   for (const char* c : choices)
     if (node_.IsScalar() && text == c) return text;

@@ -35,12 +35,15 @@ class YamlValue {
   bool is_scalar() const { return node_.IsScalar(); }
 
   double as_number() const;       // a finite number
+  // A number that may also be NaN (`nan`, `.nan`) or infinite (`inf`, `.inf`, `-inf`), as allowed.
+  double as_real(bool allow_nan, bool allow_infinite) const;
   int as_integer() const;
   bool as_bool() const;
   std::string as_string() const;  // any scalar
   std::string as_identifier() const;  // [A-Za-z_][A-Za-z0-9_]*
   // One of the given words; the error lists them.
   std::string as_choice(std::initializer_list<const char*> choices) const;
+  std::string as_choice(const std::vector<const char*>& choices) const;
 
   // Sequence access: checks the node is a sequence (of the given length when length >= 0).
   std::vector<YamlValue> items(int length = -1) const;

@@ -164,9 +164,9 @@ data template_data(const ResolvedModel& model, const Spec& spec) {
   d.set("wheel_fraction_bits", std::to_string(k.wheel_format.fraction_bits));
   d.set("wheel_scale", scale_of(k.wheel_format));
   d.set("wheel_resolution", format_number(q_resolution(k.wheel_format)));
-  d.set("wheel_radius_m", format_number(spec.robot.wheel_radius_m));
+  d.set("wheel_radius_m", format_number(spec.robot->wheel_radius_m));
   d.set("control_period_us", std::to_string(std::lround(spec.control_period_s * 1e6)));
-  d.set("track_width_m", format_number(spec.robot.track_width_m));
+  d.set("track_width_m", format_number(spec.robot->track_width_m));
   d.set("omega_sign_text", spec.omega_sign == OmegaSign::kCounterclockwisePositive
                                ? "omega positive counterclockwise"
                                : "omega positive clockwise: the right wheel slows for positive omega");
@@ -176,7 +176,7 @@ data template_data(const ResolvedModel& model, const Spec& spec) {
                     : spec.inputs[static_cast<size_t>(heading)].name + " = wrap(" +
                           (spec.heading_error_sign == HeadingErrorSign::kRobotMinusTarget ? "robot heading - bearing to target"
                                                                                           : "bearing to target - robot heading") +
-                          ") in (-pi, pi]; " + spec.output.name +
+                          ") in (-pi, pi]; " + spec.outputs[0].name +
                           (spec.omega_sign == OmegaSign::kCounterclockwisePositive ? " positive turns left (counterclockwise)."
                                                                                    : " positive turns right (clockwise)."));
 

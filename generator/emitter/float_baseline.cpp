@@ -51,7 +51,7 @@ data template_data(const Spec& spec, const std::string& spec_sha256) {
   d.set("prefix", prefix);
   d.set("GUARD", upper_case(prefix) + "_FLC_FLOAT_H");
   d.set("rule_count", std::to_string(spec.rules.size()));
-  const bool min_and = spec.inference.and_operator == AndOperator::kMin;
+  const bool min_and = spec.blocks[0].conjunction == TNorm::kMinimum;
   d.set("and_text", min_and ? "min" : "product");
   d.set("uses_min", min_and && spec.inputs.size() > 1);
 
@@ -91,14 +91,15 @@ data template_data(const Spec& spec, const std::string& spec_sha256) {
   list rules;
   for (const Rule& rule : spec.rules) {
     std::string weight, text;
+    const FlatAntecedent flat = *flat_antecedent(rule, spec.inputs.size());  // float_baseline_unsupported checked it
     for (size_t i = 0; i < spec.inputs.size(); ++i) {
-      if (rule.antecedent[i] == Rule::kAnyTerm) continue;
+      if (flat.terms[i] == Rule::kAnyTerm) continue;
       const InputVariable& input = spec.inputs[i];
-      const std::string mu = "mu_" + input.name + "[" + std::to_string(rule.antecedent[i]) + "]";
+      const std::string mu = "mu_" + input.name + "[" + std::to_string(flat.terms[i]) + "]";
       weight = weight.empty() ? mu : min_and ? prefix + "_flc_float_min(" + weight + ", " + mu + ")" : weight + " * " + mu;
-      text += (text.empty() ? "" : ", ") + input.name + " " + input.terms[static_cast<size_t>(rule.antecedent[i])].name;
+      text += (text.empty() ? "" : ", ") + input.name + " " + input.terms[static_cast<size_t>(flat.terms[i])].name;
     }
-    const OutputTerm& consequent = spec.output.terms[static_cast<size_t>(rule.consequent)];
+    const OutputTerm& consequent = spec.outputs[0].terms[static_cast<size_t>(rule.conclusions[0].term)];
     data r;
     r.set("weight", weight.empty() ? std::string("1.0f") : weight);
     r.set("text", (text.empty() ? std::string("always") : text) + " -> " + consequent.name);
@@ -106,13 +107,13 @@ data template_data(const Spec& spec, const std::string& spec_sha256) {
     rules.push_back(r);
   }
   d.set("rules", rules);
-  d.set("default_value", float_literal(spec.output.default_value));
-  d.set("output_name", spec.output.name);
-  d.set("output_unit", spec.output.unit);
-  d.set("output_min", float_literal(spec.output.min));
-  d.set("output_max", float_literal(spec.output.max));
-  d.set("output_min_text", format_number(spec.output.min));
-  d.set("output_max_text", format_number(spec.output.max));
+  d.set("default_value", float_literal(spec.outputs[0].default_value));
+  d.set("output_name", spec.outputs[0].name);
+  d.set("output_unit", spec.outputs[0].unit);
+  d.set("output_min", float_literal(spec.outputs[0].min));
+  d.set("output_max", float_literal(spec.outputs[0].max));
+  d.set("output_min_text", format_number(spec.outputs[0].min));
+  d.set("output_max_text", format_number(spec.outputs[0].max));
 
   // The kinematics of resolve_kinematics(), in float: wheel = v / R +- s * omega * b / (2 R).
   const int velocity_input = spec.input_with_role(InputRole::kVelocity);
@@ -122,14 +123,14 @@ data template_data(const Spec& spec, const std::string& spec_sha256) {
   d.set("step_parameters", step_parameters);
   d.set("velocity_name", separate_velocity ? std::string("linear_velocity")
                                            : spec.inputs[static_cast<size_t>(velocity_input)].name);
-  const double radius = spec.robot.wheel_radius_m, track = spec.robot.track_width_m;
+  const double radius = spec.robot->wheel_radius_m, track = spec.robot->track_width_m;
   const bool counterclockwise = spec.omega_sign == OmegaSign::kCounterclockwisePositive;
   d.set("inverse_radius", float_literal(1.0 / radius));
   d.set("turn_gain", float_literal((counterclockwise ? 1.0 : -1.0) * track / (2.0 * radius)));
   d.set("turn_gain_text", counterclockwise ? "b / (2 R)" : "-b / (2 R)");
-  d.set("wheel_min", float_literal(-spec.robot.wheel_speed_limit_radps));
-  d.set("wheel_max", float_literal(spec.robot.wheel_speed_limit_radps));
-  d.set("wheel_limit_text", format_number(spec.robot.wheel_speed_limit_radps));
+  d.set("wheel_min", float_literal(-spec.robot->wheel_speed_limit_radps));
+  d.set("wheel_max", float_literal(spec.robot->wheel_speed_limit_radps));
+  d.set("wheel_limit_text", format_number(spec.robot->wheel_speed_limit_radps));
   d.set("wheel_radius_text", format_number(radius));
   d.set("track_width_text", format_number(track));
   d.set("omega_sign_text", counterclockwise ? "omega positive counterclockwise"
@@ -151,21 +152,30 @@ std::string float_literal(double value) {
 }
 
 std::string float_baseline_unsupported(const Spec& spec) {
-  if (spec.output.kind != OutputKind::kConstant)
-    return std::string("output '") + spec.output.name + "' is of type " + output_kind_name(spec.output.kind) +
+  if (spec.outputs.size() != 1) return "the float baseline writes controllers with one output only";
+  if (!spec.robot) return "the float baseline writes the robot's kinematics, and the spec has no robot";
+  if (!spec.outputs[0].is_constant_sugeno())
+    return std::string("output '") + spec.outputs[0].name + "' is of type " + output_kind_name(spec.outputs[0].kind) +
            " (the float baseline writes constant consequents only)";
-  if (spec.inference.defuzzifier != Defuzzifier::kWeightedAverage)
-    return std::string("defuzzification ") + defuzzifier_name(spec.inference.defuzzifier) +
+  if (spec.outputs[0].defuzzifier != Defuzzifier::kWeightedAverage)
+    return std::string("defuzzification ") + defuzzifier_name(spec.outputs[0].defuzzifier) +
            " (the float baseline writes the weighted average only)";
+  if (spec.blocks.size() != 1 || (spec.blocks[0].conjunction != TNorm::kMinimum && spec.blocks[0].conjunction != TNorm::kProduct))
+    return "the float baseline writes one rule block with min or product AND only";
+  if (spec.tolerance != 0.0) return "the float baseline compares exactly (the spec has a tolerance)";
   for (const InputVariable& input : spec.inputs)
     for (const Term& term : input.terms)
-      if (!term.piecewise_linear())
+      if (!term.piecewise_linear() || term.shape == Shape::kDiscrete || term.height != 1.0)
         return "term '" + term.name + "' of input '" + input.name + "' is a " + shape_name(term.shape) +
                " (the float baseline writes triangles, trapezoids and shoulders only)";
-  for (const Rule& rule : spec.rules)
-    if (rule.connective == Connective::kOr)
-      return "the rule at line " + std::to_string(rule.where.line) + " is an if_any (OR) rule (the float baseline "
-             "writes AND rules only)";
+  for (const Rule& rule : spec.rules) {
+    const std::optional<FlatAntecedent> flat = flat_antecedent(rule, spec.inputs.size());
+    if (!flat || flat->connective == FlatAntecedent::Connective::kOr ||
+        std::any_of(flat->negated.begin(), flat->negated.end(), [](bool n) { return n; }) || rule.weight != 1.0 ||
+        rule.conclusions.size() != 1 || !rule.conclusions[0].hedges.empty())
+      return "the rule at line " + std::to_string(rule.where.line) +
+             " is not a plain AND rule of weight 1 (the float baseline writes those only)";
+  }
   return "";
 }
 

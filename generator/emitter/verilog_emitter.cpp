@@ -644,7 +644,7 @@ std::vector<GeneratedFile> emit_verilog_sources(const ResolvedModel& model, cons
   d.set("gain_half", lit_s(32, std::int64_t{1} << (k.gain_shift - 1)));
   d.set("limit33", lit_s(33, k.wheel_limit_code));
   d.set("limit16", lit_s(16, k.wheel_limit_code));
-  d.set("spec_robot", "R = " + format_number(spec.robot.wheel_radius_m) + " m, b = " + format_number(spec.robot.track_width_m) + " m");
+  d.set("spec_robot", "R = " + format_number(spec.robot->wheel_radius_m) + " m, b = " + format_number(spec.robot->track_width_m) + " m");
 
   const std::string verilog = render_template("flc.v", d);
   std::vector<GeneratedFile> c_files = emit_c_sources(model, spec);

@@ -40,7 +40,7 @@ QFormat input_format_of(const Spec& spec, size_t input) {
 
 QFormat output_format_of(const Spec& spec) {
   if (spec.fixed_point && spec.fixed_point->output_format) return *spec.fixed_point->output_format;
-  return format_for_range(spec.output.min, spec.output.max);
+  return format_for_range(spec.outputs[0].min, spec.outputs[0].max);
 }
 
 namespace {
@@ -55,7 +55,7 @@ std::string quoted(const std::string& s) { return "'" + s + "'"; }
 // smooth shapes have none; their Term::points are parameters (a sigma is no place on the axis).
 std::vector<double> term_knots(const Term& term) {
   const auto& p = term.points;
-  if (term.piecewise_linear()) return std::vector<double>(p.begin(), p.begin() + term.point_count());
+  if (term.piecewise_linear()) return term.breakpoints();
   if (term.shape == Shape::kZShape || term.shape == Shape::kSShape) return {p[0], 0.5 * (p[0] + p[1]), p[1]};
   if (term.shape == Shape::kPiShape) return {p[0], 0.5 * (p[0] + p[1]), p[1], p[2], 0.5 * (p[2] + p[3]), p[3]};
   return {};
@@ -125,8 +125,8 @@ void make_uniform_axis(FixedAxis& axis, int cell_shift, const SourceLocation& wh
 bool is_partition(const InputVariable& input) {
   std::set<double> probes = {input.min, input.max};
   for (const Term& term : input.terms) {
-    if (!term.piecewise_linear()) return false;
-    for (int k = 0; k < term.point_count(); ++k) probes.insert(term.points[k]);
+    if (!term.piecewise_linear() || term.shape == Shape::kDiscrete) return false;
+    for (int k = 0; k < term.point_count(); ++k) probes.insert(term.points[static_cast<size_t>(k)]);
   }
   std::vector<double> points(probes.begin(), probes.end());
   const size_t edges = points.size();
@@ -240,8 +240,8 @@ double max_error_lsb(const ResolvedModel& model) {
 
 void resolve_kinematics(ResolvedModel& model, const Spec& spec, const FixedPointSection& section) {
   FixedKinematicsInfo& k = model.kinematics;
-  const double radius = spec.robot.wheel_radius_m, track = spec.robot.track_width_m;
-  const double limit = spec.robot.wheel_speed_limit_radps;
+  const double radius = spec.robot->wheel_radius_m, track = spec.robot->track_width_m;
+  const double limit = spec.robot->wheel_speed_limit_radps;
   k.velocity_axis = spec.input_with_role(InputRole::kVelocity);
   k.velocity_format = k.velocity_axis >= 0 ? model.axes[static_cast<size_t>(k.velocity_axis)].format
                                            : format_for_range(-limit * radius, limit * radius);
@@ -271,6 +271,25 @@ ResolvedModel resolve_fixed_point(const Spec& spec, const std::string& spec_sha2
                                std::to_string(spec.inputs.size()) + " (a knots table would need about " +
                                format_number(entries * 2) + " bytes)");
   }
+  if (spec.outputs.size() != 1)
+    throw SpecError(where, "the firmware generator handles controllers with one output for now; this spec has " +
+                               std::to_string(spec.outputs.size()) + " (" + [&] {
+                                 std::string names;
+                                 for (const OutputVariable& o : spec.outputs) names += (names.empty() ? "" : ", ") + o.name;
+                                 return names;
+                               }() + ")");
+  const OutputVariable& output = spec.outputs[0];
+  if (output.default_value != output.default_value && !output.lock_previous)
+    throw SpecError(output.where, "output " + quoted(output.name) +
+                                      ": its default is NaN (no rule fired), which firmware cannot return; set "
+                                      "'default:' to a number in its range");
+  if (output.lock_previous)
+    throw SpecError(output.where, "output " + quoted(output.name) +
+                                      ": 'lock_previous' needs state the lookup-table firmware does not keep; set "
+                                      "'default:' to a number in its range and remove lock_previous");
+  if (!spec.robot)
+    throw SpecError(where, "the firmware computes the robot's wheel speeds and needs its 'robot:' section "
+                           "(wheel_radius_m, track_width_m, wheel_speed_limit_radps)");
   ResolvedModel model;
   model.prefix = spec.prefix;
   model.spec_name = spec.name;
@@ -278,11 +297,11 @@ ResolvedModel resolve_fixed_point(const Spec& spec, const std::string& spec_sha2
   model.spec_sha256 = spec_sha256;
   model.generator_version = FLCGEN_VERSION;
   model.tolerance_lsb = section.tolerance_lsb;
-  model.output_name = spec.output.name;
-  model.output_unit = spec.output.unit;
+  model.output_name = output.name;
+  model.output_unit = output.unit;
   model.output_format = output_format_of(spec);
-  model.output_min_code = to_code(spec.output.min, model.output_format);
-  model.output_max_code = to_code(spec.output.max, model.output_format);
+  model.output_min_code = to_code(output.min, model.output_format);
+  model.output_max_code = to_code(output.max, model.output_format);
 
   model.quantized_spec = spec;
   for (size_t i = 0; i < spec.inputs.size(); ++i) {
@@ -307,7 +326,7 @@ ResolvedModel resolve_fixed_point(const Spec& spec, const std::string& spec_sha2
     // A breakpoint beyond the range (allowed, see check_term) is no knot and keeps its value:
     // moving it onto the range limit would change the slope the term has inside the range.
     for (Term& term : q.terms)
-      for (int k = 0; k < (term.piecewise_linear() ? term.point_count() : 0); ++k) {
+      for (int k = 0; k < (term.piecewise_linear() && term.shape != Shape::kDiscrete ? term.point_count() : 0); ++k) {
         double& point = term.points[static_cast<size_t>(k)];
         if (point >= input.min && point <= input.max)
           point = std::clamp(from_code(to_code(point, axis.format), axis.format), q.min, q.max);
@@ -317,8 +336,14 @@ ResolvedModel resolve_fixed_point(const Spec& spec, const std::string& spec_sha2
   }
 
   // Multilinear between the breakpoints: constant consequents, product AND rules, partitions.
-  bool exact = spec.inference.and_operator == AndOperator::kProduct && spec.output.kind == OutputKind::kConstant;
-  for (const Rule& rule : spec.rules) exact = exact && rule.connective == Connective::kAnd;
+  bool exact = spec.blocks.size() == 1 && spec.blocks[0].conjunction == TNorm::kProduct && output.is_constant_sugeno() &&
+               spec.tolerance == 0.0;
+  for (const Rule& rule : spec.rules) {
+    const std::optional<FlatAntecedent> flat = flat_antecedent(rule, spec.inputs.size());
+    exact = exact && flat && flat->connective == FlatAntecedent::Connective::kAnd && rule.weight == 1.0 &&
+            rule.conclusions.size() == 1 && rule.conclusions[0].hedges.empty() &&
+            std::none_of(flat->negated.begin(), flat->negated.end(), [](bool n) { return n; });
+  }
   for (const InputVariable& input : spec.inputs) exact = exact && is_partition(input);
   std::vector<std::set<std::int32_t>> knot_codes;
   for (size_t i = 0; i < model.axes.size(); ++i) knot_codes.push_back(breakpoint_codes(model.axes[i], spec.inputs[i]));

@@ -1,467 +1,509 @@
-// fuzzylite's FLL: `Engine:`, `InputVariable:`, `OutputVariable:` and `RuleBlock:` sections of
-// `key: value` lines. The mapping onto flcgen's model is in docs/interop.md.
-#include <optional>
+// fuzzylite's FLL: `Engine:`, `InputVariable:`, `OutputVariable:` and `RuleBlock:` blocks of
+// `key: value` lines, read as fuzzylite 6's FllImporter reads them (comments after '#', blank
+// lines and descriptions anywhere, fuzzylite 5's `accumulation:`, `lock-valid:` and `activation:
+// <T-norm>`), into flcgen's model with fuzzylite's semantics. docs/interop.md has the mapping.
+#include <cmath>
+#include <map>
 #include <sstream>
 
 #include "interop/interop_detail.hpp"
+#include "spec/rule_text.hpp"
 
 namespace flcgen::interop::detail {
 namespace {
 
-constexpr const char* kHedges[] = {"not", "any", "very", "somewhat", "extremely", "seldom"};
+struct Line {
+  std::string key, value;
+  SourceLocation key_at, value_at;
+};
 
-bool is_hedge(const std::string& word) {
-  for (const char* hedge : kHedges)
-    if (word == hedge) return true;
-  return false;
-}
-
-// Descriptions are free text, which the tokenizer would not take: they are cut out first.
-std::string without_descriptions(const std::string& text, std::string* engine_description) {
-  std::istringstream in(text);
-  std::string out, line;
-  bool engine_section = false;
-  while (std::getline(in, line)) {
-    const size_t start = line.find_first_not_of(" \t");
-    const std::string body = start == std::string::npos ? "" : line.substr(start);
-    if (body.rfind("Engine:", 0) == 0) engine_section = true;
-    if (body.rfind("InputVariable:", 0) == 0 || body.rfind("OutputVariable:", 0) == 0 ||
-        body.rfind("RuleBlock:", 0) == 0)
-      engine_section = false;
-    if (body.rfind("description:", 0) == 0) {
-      if (engine_section) {
-        std::string description = body.substr(12);
-        const size_t first = description.find_first_not_of(" \t");
-        description = first == std::string::npos ? "" : description.substr(first);
-        while (!description.empty() && (description.back() == ' ' || description.back() == '\r')) description.pop_back();
-        *engine_description = description;
-      }
-      out += "\n";
-      continue;
-    }
-    out += line + "\n";
+std::string trimmed(const std::string& text, size_t* offset = nullptr) {
+  const size_t first = text.find_first_not_of(" \t\r");
+  if (first == std::string::npos) {
+    if (offset) *offset = text.size();
+    return "";
   }
-  return out;
+  const size_t last = text.find_last_not_of(" \t\r");
+  if (offset) *offset = first;
+  return text.substr(first, last - first + 1);
 }
 
-struct Choice {
-  Token token;
-  std::string text;
+// The file's lines as key/value pairs, comments and blank lines gone.
+std::vector<Line> key_values(const std::string& text, const std::string& path) {
+  std::vector<Line> lines;
+  std::istringstream in(text);
+  std::string raw;
+  int number = 0;
+  while (std::getline(in, raw)) {
+    ++number;
+    const size_t hash = raw.find('#');
+    const std::string content = hash == std::string::npos ? raw : raw.substr(0, hash);
+    size_t key_offset = 0;
+    if (trimmed(content, &key_offset).empty()) continue;
+    const size_t colon = content.find(':');
+    if (colon == std::string::npos)
+      throw SpecError({path, number, static_cast<int>(key_offset) + 1},
+                      "expected 'key: value' (a colon) in '" + trimmed(content) + "'");
+    Line line;
+    line.key = trimmed(content.substr(0, colon));
+    size_t value_offset = 0;
+    line.value = trimmed(content.substr(colon + 1), &value_offset);
+    line.key_at = {path, number, static_cast<int>(key_offset) + 1};
+    line.value_at = {path, number, static_cast<int>(colon + 1 + value_offset) + 1};
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+[[noreturn]] void fail(const SourceLocation& at, const std::string& message) { throw SpecError(at, message); }
+
+bool boolean(const Line& line) {
+  if (line.value == "true") return true;
+  if (line.value == "false") return false;
+  fail(line.value_at, line.key + ": expected true or false, got '" + line.value + "'");
+}
+
+std::pair<double, double> range_of(const Line& line) {
+  const std::vector<Word> words = split_words(line.value, line.value_at);
+  double lo = 0, hi = 0;
+  if (words.size() != 2 || !parse_fuzzylite_number(words[0].text, &lo) || !parse_fuzzylite_number(words[1].text, &hi))
+    fail(line.value_at, "range: expected two numbers 'min max', got '" + line.value + "'");
+  if (!(lo < hi)) fail(line.value_at, "range: expected min < max, got " + line.value);
+  return {lo, hi};
+}
+
+struct PendingTerm {
+  Line line;
+  std::string name, label;
+  FuzzyliteTerm term;
+  Word class_word;
 };
 
 class FllReader {
  public:
-  FllReader(const std::string& text, const std::string& path)
-      : cursor_(tokenize(without_descriptions(text, &description_), path, {"#", false, false, false, true}), path) {}
+  FllReader(const std::string& text, const std::string& path) : lines_(key_values(text, path)), path_(path) {}
 
   Spec read() {
-    spec_.source_path = cursor_.path();
-    spec_.name = sanitized_name(file_stem(cursor_.path()));
-    spec_.description = description_;
-    cursor_.skip_newlines();
-    while (!cursor_.at_end()) {
-      const Token section = cursor_.expect_word("a section (Engine:, InputVariable:, OutputVariable:, RuleBlock:)");
-      cursor_.expect_symbol(":");
-      if (section.text == "Engine") {
-        // The engine's name names nothing a rule refers to: free text, made a flcgen name.
-        std::string name;
-        while (!cursor_.peek().at_line_end()) name += cursor_.next().text;
-        if (!name.empty()) spec_.name = sanitized_name(name);
-        cursor_.expect_line_end();
-        engine_properties();
-      } else if (section.text == "InputVariable") {
-        input_variable(section);
-      } else if (section.text == "OutputVariable") {
-        output_variable(section);
-      } else if (section.text == "RuleBlock") {
-        rule_block(section);
-      } else {
-        cursor_.fail(section, "unknown section '" + section.text +
-                                  "'; expected Engine, InputVariable, OutputVariable or RuleBlock");
+    spec_.source_path = path_;
+    spec_.semantics = Semantics::kFuzzylite;
+    spec_.tolerance = 1e-6;  // fuzzylite's macheps
+    std::string engine_name = file_stem(path_);
+    size_t i = 0;
+    enum class Block { kNone, kInput, kOutput, kRules } block = Block::kNone;
+    std::vector<Line> body;
+    Line header;
+    const auto flush = [&] {
+      if (block == Block::kInput) input_variable(header, body);
+      if (block == Block::kOutput) output_variable(header, body);
+      if (block == Block::kRules) rule_block(header, body);
+      body.clear();
+    };
+    for (; i < lines_.size(); ++i) {
+      const Line& line = lines_[i];
+      if (line.key == "Engine") {
+        if (!line.value.empty()) engine_name = line.value;
+        continue;
       }
-      cursor_.skip_newlines();
+      if (line.key == "description" && block == Block::kNone) {
+        spec_.description = line.value;
+        continue;
+      }
+      if (line.key == "InputVariable" || line.key == "OutputVariable" || line.key == "RuleBlock") {
+        flush();
+        header = line;
+        block = line.key == "InputVariable" ? Block::kInput : line.key == "OutputVariable" ? Block::kOutput : Block::kRules;
+        continue;
+      }
+      if (block == Block::kNone)
+        fail(line.key_at, "unexpected '" + line.key + "' before any InputVariable, OutputVariable or RuleBlock");
+      body.push_back(line);
     }
+    flush();
+    NameScope engine_scope;
+    engine_scope.take(engine_name, spec_.name, spec_.label);
     finish();
     return spec_;
   }
 
  private:
-  // "lock-range" is three tokens.
-  bool next_is_property() const {
-    const Token& t = cursor_.peek();
-    if (t.kind != Token::Kind::kWord) return false;
-    return t.text != "Engine" && t.text != "InputVariable" && t.text != "OutputVariable" && t.text != "RuleBlock";
-  }
-  Token property_key() {
-    Token key = cursor_.expect_word("a property");
-    while (cursor_.peek().is_symbol("-") && cursor_.peek(1).kind == Token::Kind::kWord) {
-      cursor_.next();
-      key.text += "-" + cursor_.next().text;
-    }
-    cursor_.expect_symbol(":");
-    return key;
-  }
-  Choice word_value(const std::string& key) {
-    const Token& token = cursor_.peek();
-    if (token.kind != Token::Kind::kWord) cursor_.expected(token, key + ": a name");
-    cursor_.next();
-    return {token, token.text};
-  }
-  bool bool_value(const std::string& key) {
-    const Choice choice = word_value(key);
-    if (choice.text != "true" && choice.text != "false") cursor_.expected(choice.token, key + ": true or false");
-    return choice.text == "true";
-  }
-  [[noreturn]] void unknown_property(const Token& key, const char* section, const char* expected) {
-    cursor_.fail(key, "unknown property '" + key.text + "' of " + section + "; expected one of " + expected);
+  [[noreturn]] void unknown_key(const Line& line, const char* block, const char* expected) {
+    fail(line.key_at, "unknown key '" + line.key + "' in " + block + "; expected one of " + expected);
   }
 
-  void engine_properties() {
-    while (next_is_property()) {
-      const Token key = property_key();
-      unknown_property(key, "Engine", "description");
-    }
+  PendingTerm term_line(const Line& line, NameScope& scope) {
+    PendingTerm pending;
+    pending.line = line;
+    std::vector<Word> words = split_words(line.value, line.value_at);
+    if (words.size() < 2) fail(line.value_at, "term: expected 'name Class parameters...', got '" + line.value + "'");
+    scope.take(words[0].text, pending.name, pending.label);
+    pending.class_word = words[1];
+    // A Function's formula is the text after its class name, spaces and all.
+    const size_t class_end = static_cast<size_t>(words[1].where.column - line.value_at.column) + words[1].text.size();
+    size_t offset = 0;
+    const std::string rest = trimmed(line.value.substr(class_end), &offset);
+    SourceLocation rest_at = line.value_at;
+    rest_at.column += static_cast<int>(class_end + offset);
+    words.erase(words.begin());
+    pending.term = fuzzylite_term(pending.name, words, rest, rest_at);
+    pending.term.set.where = line.value_at;
+    pending.term.set.label = pending.label;
+    return pending;
   }
 
-  void range_value(const Token& key, double* lo, double* hi) {
-    *lo = cursor_.expect_number("range");
-    *hi = cursor_.expect_number("range");
-    if (!(*lo < *hi))
-      cursor_.fail(key, "range: expected min < max, got " + number_text(*lo) + " " + number_text(*hi));
-  }
-
-  // "term: NAME Class p1 p2 ..."
-  struct TermLine {
-    Token name_token, class_token;
-    FuzzyliteTerm term;
-  };
-  TermLine term_line() {
-    TermLine line;
-    line.name_token = cursor_.expect_word("a term name");
-    const std::string name = checked_name(cursor_, line.name_token, "term name");
-    line.class_token = cursor_.expect_word("a term class (Triangle, Trapezoid, ...)");
-    std::vector<double> parameters;
-    std::vector<Token> tokens;
-    while (!cursor_.peek().at_line_end()) {
-      tokens.push_back(cursor_.peek());
-      parameters.push_back(cursor_.expect_number("term '" + name + "'"));
-    }
-    line.term = fuzzylite_term(cursor_, line.class_token, name, parameters, tokens);
-    line.term.term.where = cursor_.where(line.name_token);
-    return line;
-  }
-
-  void input_variable(const Token& section) {
+  void input_variable(const Line& header, const std::vector<Line>& body) {
     InputVariable input;
-    input.where = cursor_.where(section);
-    input.name = checked_name(cursor_, cursor_.expect_word("an input variable name"), "input name");
-    cursor_.expect_line_end();
+    input.where = header.value_at;
+    input.lock_range = false;  // fuzzylite's default
+    variables_.take(header.value.empty() ? "unnamed" : header.value, input.name, input.label);
     bool has_range = false;
-    while (next_is_property()) {
-      const Token key = property_key();
-      if (key.text == "enabled") {
-        if (!bool_value(key.text)) cursor_.fail(key, "input '" + input.name + "' is disabled (enabled: false); flcgen has no disabled inputs; expected enabled: true");
-      } else if (key.text == "range") {
-        range_value(key, &input.min, &input.max);
+    NameScope terms;
+    for (const Line& line : body) {
+      if (line.key == "description") {
+        input.description = line.value;
+      } else if (line.key == "enabled") {
+        input.enabled = boolean(line);
+      } else if (line.key == "range") {
+        std::tie(input.min, input.max) = range_of(line);
         has_range = true;
-      } else if (key.text == "lock-range") {
-        bool_value(key.text);  // flcgen clamps every input into its range, as lock-range: true
-      } else if (key.text == "term") {
-        const TermLine line = term_line();
-        if (line.term.kind != FuzzyliteTerm::Kind::kShape)
-          cursor_.fail(line.class_token, "term '" + line.name_token.text + "' of input '" + input.name + "': " +
-                                             line.class_token.text + " is an output term; expected a membership function");
-        for (const Term& earlier : input.terms)
-          if (earlier.name == line.term.term.name)
-            cursor_.fail(line.name_token, "duplicate term name '" + earlier.name + "' in input '" + input.name + "'");
-        input.terms.push_back(line.term.term);
+      } else if (line.key == "lock-range") {
+        input.lock_range = boolean(line);
+      } else if (line.key == "term") {
+        const PendingTerm pending = term_line(line, terms);
+        if (pending.term.kind == FuzzyliteTerm::Kind::kLinear)
+          fail(pending.class_word.where, "term '" + pending.name + "' of input '" + input.name +
+                                             "': a Linear term has no degree of membership; expected a fuzzy set");
+        input.terms.push_back(pending.term.set);
       } else {
-        unknown_property(key, "InputVariable", "description, enabled, range, lock-range, term");
+        unknown_key(line, "InputVariable", "description, enabled, range, lock-range, term");
       }
-      cursor_.expect_line_end();
     }
-    if (!has_range) cursor_.fail(section, "input '" + input.name + "': missing range");
-    if (input.terms.empty()) cursor_.fail(section, "input '" + input.name + "': expected at least one term");
-    for (const InputVariable& earlier : spec_.inputs)
-      if (earlier.name == input.name) cursor_.fail(section, "duplicate input name '" + input.name + "'");
-    if (output_seen_) cursor_.fail(section, "InputVariable '" + input.name + "' after the OutputVariable; expected the inputs first");
+    if (!has_range) infer_range(input.min, input.max, input.terms, header, "input '" + input.name + "'");
+    if (input.terms.empty()) fail(header.key_at, "input '" + input.name + "': expected at least one term");
     spec_.inputs.push_back(input);
   }
 
-  void output_variable(const Token& section) {
-    if (output_seen_)
-      cursor_.fail(section, "a second OutputVariable; flcgen controllers have exactly one output");
-    output_seen_ = true;
-    output_token_ = section;
-    OutputVariable& output = spec_.output;
-    output.where = cursor_.where(section);
-    output.name = checked_name(cursor_, cursor_.expect_word("an output variable name"), "output name");
-    cursor_.expect_line_end();
-    bool has_range = false, has_default = false;
-    while (next_is_property()) {
-      const Token key = property_key();
-      if (key.text == "enabled") {
-        if (!bool_value(key.text)) cursor_.fail(key, "output '" + output.name + "' is disabled (enabled: false); expected enabled: true");
-      } else if (key.text == "range") {
-        range_value(key, &output.min, &output.max);
-        has_range = true;
-      } else if (key.text == "lock-range") {
-        lock_range_ = Choice{key, bool_value(key.text) ? "true" : "false"};
-      } else if (key.text == "lock-previous") {
-        if (bool_value(key.text))
-          cursor_.fail(key, "lock-previous: true (keep the last output when no rule fires) is not supported; expected false");
-      } else if (key.text == "aggregation") {
-        aggregation_ = word_value(key.text);
-      } else if (key.text == "defuzzifier") {
-        defuzzifier_ = word_value(key.text);
-        if (cursor_.peek().kind == Token::Kind::kNumber) {
-          const Token resolution = cursor_.next();
-          if (resolution.number != static_cast<int>(resolution.number) || resolution.number < 1)
-            cursor_.fail(resolution, "defuzzifier resolution: expected a positive whole number, got " + resolution.text);
-          resolution_ = static_cast<int>(resolution.number);
-        } else if (cursor_.peek().kind == Token::Kind::kWord) {
-          weighted_type_ = word_value("defuzzifier type");
+  void output_variable(const Line& header, const std::vector<Line>& body) {
+    OutputDraft draft;
+    draft.header = header;
+    OutputVariable& output = draft.output;
+    output.where = header.value_at;
+    output.default_value = std::nan("");  // fuzzylite's default
+    variables_.take(header.value.empty() ? "unnamed" : header.value, output.name, output.label);
+    NameScope terms;
+    for (const Line& line : body) {
+      if (line.key == "description") {
+        output.description = line.value;
+      } else if (line.key == "enabled") {
+        output.enabled = boolean(line);
+      } else if (line.key == "range") {
+        std::tie(output.min, output.max) = range_of(line);
+        draft.has_range = true;
+      } else if (line.key == "lock-range") {
+        output.lock_range = boolean(line);
+      } else if (line.key == "lock-previous" || line.key == "lock-valid") {
+        output.lock_previous = boolean(line);
+      } else if (line.key == "default") {
+        if (!parse_fuzzylite_number(line.value, &output.default_value))
+          fail(line.value_at, "default: expected a number or nan, got '" + line.value + "'");
+      } else if (line.key == "aggregation" || line.key == "accumulation") {
+        draft.aggregation = line;
+      } else if (line.key == "defuzzifier") {
+        draft.defuzzifier = line;
+      } else if (line.key == "term") {
+        draft.terms.push_back(term_line(line, terms));
+      } else {
+        unknown_key(line, "OutputVariable",
+                    "description, enabled, range, lock-range, aggregation, defuzzifier, default, lock-previous, term");
+      }
+    }
+    if (draft.terms.empty()) fail(header.key_at, "output '" + output.name + "': expected at least one term");
+    outputs_.push_back(draft);
+    spec_.outputs.push_back(output);  // a placeholder until the output's terms are built (rules name it)
+    build_output(outputs_.size() - 1);
+  }
+
+  // A variable without a range gets fuzzylite's (-inf, inf); flcgen's tools need a finite one, so
+  // it spans the terms' breakpoints, which changes nothing for a variable that does not lock its
+  // range.
+  void infer_range(double& lo, double& hi, const std::vector<Term>& terms, const Line& header, const std::string& what) {
+    double low = HUGE_VAL, high = -HUGE_VAL;
+    for (const Term& term : terms) {
+      std::vector<double> points = term.breakpoints();
+      if (points.empty() && term.point_count() > 0) points.assign(term.points.begin(), term.points.begin() + term.point_count());
+      for (double p : points)
+        if (std::isfinite(p)) {
+          low = std::min(low, p);
+          high = std::max(high, p);
         }
-      } else if (key.text == "default") {
-        const Token& value = cursor_.peek();
-        if (value.kind == Token::Kind::kWord || value.is_symbol("-"))
-          cursor_.fail(value, "default: '" + value.text + (value.is_symbol("-") ? cursor_.peek(1).text : "") +
-                                  "' is not supported; expected a number (the output when no rule fires)");
-        output.default_value = cursor_.expect_number("default");
-        has_default = true;
-      } else if (key.text == "term") {
-        output_terms_.push_back(term_line());
+    }
+    if (!(low < high))
+      fail(header.key_at, what + ": missing range, and its terms give none; expected 'range: min max'");
+    lo = low;
+    hi = high;
+  }
+
+  struct OutputDraft {
+    Line header;
+    OutputVariable output;
+    bool has_range = false;
+    std::optional<Line> aggregation, defuzzifier;
+    std::vector<PendingTerm> terms;
+  };
+
+  // The kind follows the defuzzifier: an integral one (Centroid, ...) makes a Mamdani output of
+  // fuzzy sets; a weighted one makes a Sugeno output of Constant, Linear and Function terms, or a
+  // Tsukamoto output when the terms are sets.
+  void build_output(size_t index) {
+    OutputDraft& draft = outputs_[index];
+    OutputVariable& output = draft.output;
+    const std::string what = "output '" + output.name + "'";
+    if (!draft.defuzzifier) fail(draft.header.key_at, what + ": missing defuzzifier (fuzzylite cannot defuzzify it)");
+    const std::vector<Word> words = split_words(draft.defuzzifier->value, draft.defuzzifier->value_at);
+    if (words.empty() || words[0].text == "none")
+      fail(draft.defuzzifier->value_at, what + ": defuzzifier none (fuzzylite cannot defuzzify it); expected one of "
+                                               "Centroid, Bisector, MeanOfMaximum, SmallestOfMaximum, LargestOfMaximum, "
+                                               "WeightedAverage, WeightedSum");
+    const std::optional<Defuzzifier> d = defuzzifier_from_fuzzylite(words[0].text);
+    if (!d)
+      fail(words[0].where, what + ": unknown defuzzifier '" + words[0].text + "'; expected one of Centroid, Bisector, "
+                                  "MeanOfMaximum, SmallestOfMaximum, LargestOfMaximum, WeightedAverage, WeightedSum");
+    output.defuzzifier = *d;
+    const bool weighted = defuzzifier_is_weighted(*d);
+    std::string type = "Automatic";
+    if (words.size() > 2) fail(words[2].where, what + ": unexpected '" + words[2].text + "' after the defuzzifier");
+    if (words.size() == 2) {
+      if (weighted) {
+        type = words[1].text;
+        if (type != "Automatic" && type != "TakagiSugeno" && type != "Tsukamoto")
+          fail(words[1].where, what + ": unknown weighted defuzzifier type '" + type +
+                                   "'; expected Automatic, TakagiSugeno or Tsukamoto");
       } else {
-        unknown_property(key, "OutputVariable",
-                         "description, enabled, range, lock-range, aggregation, defuzzifier, default, lock-previous, term");
+        double resolution = 0;
+        if (!parse_fuzzylite_number(words[1].text, &resolution) || resolution != std::floor(resolution) ||
+            resolution < 2 || resolution > 1e6)
+          fail(words[1].where, what + ": resolution '" + words[1].text + "': expected a whole number from 2 to 1000000");
+        output.resolution = static_cast<int>(resolution);
       }
-      cursor_.expect_line_end();
     }
-    if (!has_range) cursor_.fail(section, "output '" + output.name + "': missing range");
-    if (!has_default)
-      cursor_.fail(section, "output '" + output.name + "': missing default (fuzzylite's is nan); expected a number, "
-                            "the output when no rule fires");
-    if (output_terms_.empty()) cursor_.fail(section, "output '" + output.name + "': expected at least one term");
-  }
-
-  void rule_block(const Token& section) {
-    if (rule_block_seen_) cursor_.fail(section, "a second RuleBlock; flcgen controllers have one rule block");
-    if (!output_seen_) cursor_.fail(section, "RuleBlock before the OutputVariable; expected the variables first");
-    rule_block_seen_ = true;
-    build_output();
-    if (cursor_.peek().kind == Token::Kind::kWord) cursor_.next();  // the block's name
-    cursor_.expect_line_end();
-    while (next_is_property()) {
-      const Token key = property_key();
-      if (key.text == "enabled") {
-        if (!bool_value(key.text)) cursor_.fail(key, "the rule block is disabled (enabled: false); expected enabled: true");
-      } else if (key.text == "conjunction") {
-        conjunction_ = word_value(key.text);
-      } else if (key.text == "disjunction") {
-        disjunction_ = word_value(key.text);
-      } else if (key.text == "implication") {
-        implication_ = word_value(key.text);
-      } else if (key.text == "activation") {
-        const Choice activation = word_value(key.text);
-        if (activation.text != "General")
-          cursor_.fail(activation.token, "activation '" + activation.text + "' is not supported; expected General");
-        while (!cursor_.peek().at_line_end()) cursor_.next();
-      } else if (key.text == "rule") {
-        rule();
-      } else {
-        unknown_property(key, "RuleBlock", "description, enabled, conjunction, disjunction, implication, activation, rule");
-      }
-      cursor_.expect_line_end();
+    bool sets = false, sugeno = false;
+    for (const PendingTerm& t : draft.terms) {
+      sets = sets || t.term.kind == FuzzyliteTerm::Kind::kSet;
+      sugeno = sugeno || t.term.kind == FuzzyliteTerm::Kind::kLinear;
     }
-  }
-
-  // if A is X and B is Y then Z is W [with 1]
-  void rule() {
-    Rule rule;
-    const Token first = cursor_.peek();
-    rule.where = cursor_.where(first);
-    rule.antecedent.assign(spec_.inputs.size(), Rule::kAnyTerm);
-    if (!first.is_word("if")) cursor_.expected(first, "'if'");
-    cursor_.next();
-    std::optional<Token> connective;
-    for (;;) {
-      const Token variable = cursor_.peek();
-      if (variable.is_symbol("(")) cursor_.fail(variable, "parentheses in rules are not supported; expected 'input is term'");
-      if (variable.kind != Token::Kind::kWord) cursor_.expected(variable, "an input variable");
-      cursor_.next();
-      const int input = rule_input(cursor_, spec_, variable);
-      const Token is = cursor_.peek();
-      if (!is.is_word("is")) cursor_.expected(is, "'is'");
-      cursor_.next();
-      const Token term = cursor_.peek();
-      if (term.kind == Token::Kind::kWord && is_hedge(term.text))
-        cursor_.fail(term, "hedge '" + term.text + "' is not supported; expected a term of input '" + variable.text + "'");
-      if (term.kind != Token::Kind::kWord) cursor_.expected(term, "a term of input '" + variable.text + "'");
-      cursor_.next();
-      add_antecedent(cursor_, spec_, rule, input, variable, term);
-      const Token join = cursor_.peek();
-      if (join.is_word("then")) {
-        cursor_.next();
-        break;
-      }
-      if (!join.is_word("and") && !join.is_word("or")) cursor_.expected(join, "'and', 'or' or 'then'");
-      if (connective && connective->text != join.text)
-        cursor_.fail(join, "rule mixes 'and' and 'or'; flcgen rules join their tests with one connective");
-      connective = join;
-      cursor_.next();
+    if (!weighted) {
+      output.kind = OutputKind::kMamdani;
+      output.sampling = Sampling::kMidpoint;
+    } else if (sets) {
+      output.kind = OutputKind::kTsukamoto;
+      if (type == "TakagiSugeno")
+        for (const PendingTerm& t : draft.terms)
+          if (t.term.kind == FuzzyliteTerm::Kind::kSet)
+            fail(t.class_word.where, what + ": a TakagiSugeno defuzzifier reads the set '" + t.name +
+                                         "' at the rule's degree, which flcgen does not model; expected Constant, "
+                                         "Linear or Function terms, or the Tsukamoto type");
+    } else {
+      output.kind = OutputKind::kSugeno;
     }
-    rule.connective = connective && connective->text == "or" ? Connective::kOr : Connective::kAnd;
-    if (connective) (rule.connective == Connective::kOr ? uses_or_ : uses_and_) = Choice{*connective, connective->text};
-    const Token output = cursor_.peek();
-    if (output.kind != Token::Kind::kWord || output.text != spec_.output.name)
-      cursor_.expected(output, "the output variable '" + spec_.output.name + "'");
-    cursor_.next();
-    if (!cursor_.peek().is_word("is")) cursor_.expected(cursor_.peek(), "'is'");
-    cursor_.next();
-    const Token term = cursor_.peek();
-    if (term.kind == Token::Kind::kWord && is_hedge(term.text))
-      cursor_.fail(term, "hedge '" + term.text + "' is not supported; expected a term of output '" + output.text + "'");
-    if (term.kind != Token::Kind::kWord) cursor_.expected(term, "a term of output '" + output.text + "'");
-    cursor_.next();
-    rule.consequent = spec_.output.term_index(term.text);
-    if (rule.consequent < 0) {
-      std::string names;
-      for (const OutputTerm& t : spec_.output.terms) names += (names.empty() ? "" : ", ") + t.name;
-      cursor_.fail(term, "unknown term '" + term.text + "' of output '" + output.text + "'; expected one of " + names);
-    }
-    if (cursor_.peek().is_word("with")) {
-      cursor_.next();
-      const Token weight = cursor_.peek();
-      if (cursor_.expect_number("rule weight") != 1.0)
-        cursor_.fail(weight, "rule weight " + weight.text + " is not supported; expected 1 (or no 'with')");
-    }
-    if (cursor_.peek().is_word("and"))
-      cursor_.fail(cursor_.peek(), "a rule with more than one consequent is not supported; expected the end of the rule");
-    if (!cursor_.peek().at_line_end()) cursor_.expected(cursor_.peek(), "the end of the rule");
-    spec_.rules.push_back(rule);
-  }
-
-  // The output's terms, once the inputs are known (a Linear term has one coefficient per input).
-  void build_output() {
-    OutputVariable& output = spec_.output;
-    bool shapes = false, linear = false, constants = false;
-    for (const TermLine& line : output_terms_) {
-      shapes = shapes || line.term.kind == FuzzyliteTerm::Kind::kShape;
-      linear = linear || line.term.kind == FuzzyliteTerm::Kind::kLinear;
-      constants = constants || line.term.kind == FuzzyliteTerm::Kind::kConstant;
-    }
-    if (shapes && (linear || constants)) {
-      for (const TermLine& line : output_terms_)
-        if (line.term.kind != FuzzyliteTerm::Kind::kShape)
-          cursor_.fail(line.class_token, "output '" + output.name + "' mixes fuzzy sets and " + line.class_token.text +
-                                             " terms; expected all Mamdani sets or all Constant/Linear terms");
-    }
-    output.kind = shapes ? OutputKind::kMamdani : linear ? OutputKind::kLinear : OutputKind::kConstant;
-    const size_t n = spec_.inputs.size();
-    for (const TermLine& line : output_terms_) {
+    for (const PendingTerm& t : draft.terms) {
       OutputTerm term;
-      term.name = line.name_token.text;
-      term.where = cursor_.where(line.name_token);
-      for (const OutputTerm& earlier : output.terms)
-        if (earlier.name == term.name)
-          cursor_.fail(line.name_token, "duplicate term name '" + term.name + "' in output '" + output.name + "'");
-      switch (line.term.kind) {
-        case FuzzyliteTerm::Kind::kShape: term.set = line.term.term; break;
-        case FuzzyliteTerm::Kind::kConstant:
-          term.value = line.term.values[0];
-          if (linear) term.coefficients.assign(n, 0.0);
-          break;
-        case FuzzyliteTerm::Kind::kLinear: {
-          const std::vector<double>& c = line.term.values;
-          if (c.size() != n && c.size() != n + 1)
-            cursor_.fail(line.class_token, "term '" + term.name + "': Linear takes " + std::to_string(n + 1) +
-                                               " coefficients (one per input, then the constant), got " +
-                                               std::to_string(c.size()));
-          term.coefficients.assign(c.begin(), c.begin() + static_cast<long>(n));
-          term.value = c.size() > n ? c[n] : 0.0;
-          break;
+      term.name = t.name;
+      term.label = t.label;
+      term.where = t.line.value_at;
+      if (output.kind == OutputKind::kSugeno) {
+        switch (t.term.kind) {
+          case FuzzyliteTerm::Kind::kConstant:
+            term.form = OutputTerm::Form::kConstant;
+            term.value = t.term.constant;
+            break;
+          case FuzzyliteTerm::Kind::kLinear: {
+            term.form = OutputTerm::Form::kLinear;
+            const std::vector<double>& c = t.term.coefficients;
+            const size_t n = spec_.inputs.size();
+            // fuzzylite reads a coefficient per input it has, then the constant if one is left.
+            if (c.size() != n && c.size() != n + 1)
+              fail(t.class_word.where, "term '" + t.name + "' of " + what + ": Linear takes " + std::to_string(n) +
+                                           " coefficients (one per input) and an optional constant, got " +
+                                           std::to_string(c.size()));
+            term.coefficients.assign(c.begin(), c.begin() + static_cast<long>(n));
+            term.value = c.size() > n ? c[n] : 0.0;
+            break;
+          }
+          case FuzzyliteTerm::Kind::kFunction:
+            term.form = OutputTerm::Form::kFunction;
+            term.function.text = t.term.formula;
+            term.function.where = t.term.formula_where;
+            break;
+          case FuzzyliteTerm::Kind::kSet: break;
         }
+      } else {
+        if (t.term.kind == FuzzyliteTerm::Kind::kLinear)
+          fail(t.class_word.where, "term '" + t.name + "' of " + what + ": a Linear term in an output with fuzzy sets (" +
+                                       fuzzylite_defuzzifier(output.defuzzifier) + "); expected a set");
+        term.form = OutputTerm::Form::kSet;
+        term.set = t.term.set;
       }
       output.terms.push_back(term);
     }
+    if (!draft.has_range) {
+      std::vector<Term> sets_only;
+      for (const OutputTerm& term : output.terms) {
+        if (term.form == OutputTerm::Form::kSet) sets_only.push_back(term.set);
+        if (term.form == OutputTerm::Form::kConstant) {
+          Term point;
+          point.shape = Shape::kTriangle;
+          point.points = {term.value, term.value, term.value, 0};
+          sets_only.push_back(point);
+        }
+      }
+      infer_range(output.min, output.max, sets_only, draft.header, what);
+    }
+    if (draft.aggregation) {
+      const std::string& name = draft.aggregation->value;
+      if (name != "none") {
+        const std::optional<SNorm> s = snorm_from_fuzzylite(name);
+        if (!s)
+          fail(draft.aggregation->value_at, what + ": unknown aggregation '" + name + "'; expected none or one of " +
+                                                fuzzylite_snorm_names());
+        output.aggregation = *s;
+      }
+    }
+    if (output.kind != OutputKind::kMamdani && output.aggregation == SNorm::kUnboundedSum) output.aggregation.reset();
+    if (output.kind == OutputKind::kMamdani && !output.aggregation)
+      fail(draft.aggregation ? draft.aggregation->value_at : draft.header.key_at,
+           what + ": a Mamdani output needs an aggregation to combine its rules (fuzzylite fails without one); "
+                  "expected one of " + fuzzylite_snorm_names());
+    spec_.outputs[index] = output;
+  }
+
+  std::optional<TNorm> tnorm_value(const Line& line, const std::string& what) {
+    if (line.value == "none" || line.value.empty()) return std::nullopt;
+    const std::optional<TNorm> t = tnorm_from_fuzzylite(line.value);
+    if (!t) fail(line.value_at, what + ": unknown T-norm '" + line.value + "'; expected none or one of " + fuzzylite_tnorm_names());
+    return t;
+  }
+
+  Activation activation_value(const Line& line) {
+    const std::vector<Word> words = split_words(line.value, line.value_at);
+    Activation a;
+    if (words.empty()) return a;
+    const std::string& kind = words[0].text;
+    const auto number = [&](size_t k, double fallback) {
+      if (words.size() <= k) return fallback;
+      double v = 0;
+      if (!parse_fuzzylite_number(words[k].text, &v)) fail(words[k].where, "activation: '" + words[k].text + "' is not a number");
+      return v;
+    };
+    if (kind == "General") a.kind = Activation::Kind::kGeneral;
+    else if (kind == "Proportional") a.kind = Activation::Kind::kProportional;
+    else if (kind == "First" || kind == "Last") {
+      a.kind = kind == "First" ? Activation::Kind::kFirst : Activation::Kind::kLast;
+      if (words.size() == 2) fail(line.value_at, "activation: " + kind + " takes 2 parameters (rules, threshold), got 1");
+      a.count = static_cast<int>(number(1, 1));
+      a.threshold = number(2, 0.0);
+    } else if (kind == "Highest" || kind == "Lowest") {
+      a.kind = kind == "Highest" ? Activation::Kind::kHighest : Activation::Kind::kLowest;
+      a.count = static_cast<int>(number(1, 1));
+    } else if (kind == "Threshold") {
+      a.kind = Activation::Kind::kThreshold;
+      if (words.size() == 2) fail(line.value_at, "activation: Threshold takes 2 parameters (comparison, value), got 1");
+      if (words.size() >= 3) {
+        static const std::pair<const char*, Activation::Comparison> kComparisons[] = {
+            {"<", Activation::Comparison::kLess},           {"<=", Activation::Comparison::kLessOrEqual},
+            {"==", Activation::Comparison::kEqual},         {"!=", Activation::Comparison::kNotEqual},
+            {">=", Activation::Comparison::kGreaterOrEqual}, {">", Activation::Comparison::kGreater}};
+        bool found = false;
+        for (const auto& [text, comparison] : kComparisons)
+          if (words[1].text == text) {
+            a.comparison = comparison;
+            found = true;
+          }
+        if (!found) fail(words[1].where, "activation: unknown comparison '" + words[1].text + "'; expected <, <=, ==, !=, >= or >");
+        a.threshold = number(2, 0.0);
+      }
+    } else {
+      fail(words[0].where, "activation: unknown method '" + kind +
+                               "'; expected General, First, Last, Highest, Lowest, Proportional or Threshold");
+    }
+    return a;
+  }
+
+  void rule_block(const Line& header, const std::vector<Line>& body) {
+    RuleBlock block;
+    block.name = header.value;
+    block.where = header.key_at;
+    const int index = static_cast<int>(spec_.blocks.size());
+    std::optional<TNorm> conjunction, implication;
+    std::optional<SNorm> disjunction;
+    std::optional<Line> conjunction_line, disjunction_line, implication_line;
+    std::vector<Rule> rules;
+    for (const Line& line : body) {
+      if (line.key == "description") {
+        block.description = line.value;
+      } else if (line.key == "enabled") {
+        block.enabled = boolean(line);
+      } else if (line.key == "conjunction") {
+        conjunction = tnorm_value(line, "conjunction");
+        conjunction_line = line;
+      } else if (line.key == "disjunction") {
+        if (line.value != "none") {
+          disjunction = snorm_from_fuzzylite(line.value);
+          if (!disjunction)
+            fail(line.value_at, "disjunction: unknown S-norm '" + line.value + "'; expected none or one of " +
+                                    fuzzylite_snorm_names());
+        }
+        disjunction_line = line;
+      } else if (line.key == "implication") {
+        implication = tnorm_value(line, "implication");
+        implication_line = line;
+      } else if (line.key == "activation") {
+        // fuzzylite 5 named the implication `activation`; fuzzylite 6 still reads it that way.
+        if (tnorm_from_fuzzylite(line.value)) {
+          implication = tnorm_from_fuzzylite(line.value);
+          implication_line = line;
+        } else {
+          block.activation = activation_value(line);
+        }
+      } else if (line.key == "rule") {
+        Rule rule = parse_rule_text(line.value, spec_, line.value_at);
+        rule.block = index;
+        rule.where = line.value_at;
+        rules.push_back(rule);
+      } else {
+        unknown_key(line, "RuleBlock", "description, enabled, conjunction, disjunction, implication, activation, rule");
+      }
+    }
+    // A rule that needs an operator the block lacks fails in fuzzylite: refused here, at the rule.
+    for (const Rule& rule : rules) {
+      for (const Antecedent::Step& step : rule.antecedent.steps) {
+        if (step.kind == Antecedent::Step::Kind::kAnd && !conjunction)
+          fail(rule.where, "rule uses 'and' but its RuleBlock has no conjunction; expected one of " + fuzzylite_tnorm_names());
+        if (step.kind == Antecedent::Step::Kind::kOr && !disjunction)
+          fail(rule.where, "rule uses 'or' but its RuleBlock has no disjunction; expected one of " + fuzzylite_snorm_names());
+      }
+      for (const Conclusion& c : rule.conclusions)
+        if (spec_.outputs[static_cast<size_t>(c.output)].kind == OutputKind::kMamdani && !implication)
+          fail(rule.where, "rule concludes on the Mamdani output '" + spec_.outputs[static_cast<size_t>(c.output)].name +
+                               "' but its RuleBlock has no implication; expected one of " + fuzzylite_tnorm_names());
+    }
+    if (conjunction) block.conjunction = *conjunction;
+    if (disjunction) block.disjunction = *disjunction;
+    if (implication) block.implication = *implication;
+    spec_.blocks.push_back(block);
+    spec_.rules.insert(spec_.rules.end(), rules.begin(), rules.end());
   }
 
   void finish() {
-    if (spec_.inputs.empty()) cursor_.fail(cursor_.peek(), "expected at least one InputVariable");
-    if (!output_seen_) cursor_.fail(cursor_.peek(), "expected an OutputVariable");
-    if (!rule_block_seen_) cursor_.fail(cursor_.peek(), "expected a RuleBlock with the rules");
-    if (spec_.rules.empty()) cursor_.fail(cursor_.peek(), "the RuleBlock has no rules; expected at least one");
-    Inference& inference = spec_.inference;
-    const bool mamdani = spec_.is_mamdani();
-
-    if (conjunction_ && conjunction_->text == "Minimum") inference.and_operator = AndOperator::kMin;
-    else if (conjunction_ && conjunction_->text == "AlgebraicProduct") inference.and_operator = AndOperator::kProduct;
-    else if (conjunction_ && conjunction_->text != "none")
-      cursor_.fail(conjunction_->token, "conjunction '" + conjunction_->text + "' is not supported; expected Minimum or AlgebraicProduct");
-    else if (uses_and_) cursor_.fail(uses_and_->token, "rule uses 'and' but the RuleBlock has no conjunction; expected conjunction: Minimum or AlgebraicProduct");
-
-    if (disjunction_ && disjunction_->text == "Maximum") inference.or_operator = OrOperator::kMax;
-    else if (disjunction_ && disjunction_->text == "AlgebraicSum") inference.or_operator = OrOperator::kProbabilistic;
-    else if (disjunction_ && disjunction_->text != "none")
-      cursor_.fail(disjunction_->token, "disjunction '" + disjunction_->text + "' is not supported; expected Maximum or AlgebraicSum");
-    else if (uses_or_) cursor_.fail(uses_or_->token, "rule uses 'or' but the RuleBlock has no disjunction; expected disjunction: Maximum or AlgebraicSum");
-
-    if (!defuzzifier_) cursor_.fail(output_token_, "output '" + spec_.output.name + "': missing defuzzifier");
-    const std::string& d = defuzzifier_->text;
-    if (mamdani) {
-      static const std::pair<const char*, Defuzzifier> kMethods[] = {
-          {"Centroid", Defuzzifier::kCentroid}, {"Bisector", Defuzzifier::kBisector},
-          {"MeanOfMaximum", Defuzzifier::kMeanOfMaximum}, {"SmallestOfMaximum", Defuzzifier::kSmallestOfMaximum},
-          {"LargestOfMaximum", Defuzzifier::kLargestOfMaximum}};
-      bool found = false;
-      for (const auto& [name, defuzzifier] : kMethods)
-        if (d == name) {
-          inference.defuzzifier = defuzzifier;
-          found = true;
-        }
-      if (!found)
-        cursor_.fail(defuzzifier_->token, "defuzzifier '" + d + "' does not suit fuzzy-set output terms; expected one of "
-                                          "Centroid, Bisector, MeanOfMaximum, SmallestOfMaximum, LargestOfMaximum");
-      inference.resolution = resolution_;
-      inference.sampling = Inference::Sampling::kMidpoint;
-      if (!implication_ || implication_->text == "none")
-        cursor_.fail(implication_ ? implication_->token : output_token_, "a Mamdani rule block needs an implication; expected Minimum or AlgebraicProduct");
-      if (implication_->text == "Minimum") inference.implication = Implication::kMin;
-      else if (implication_->text == "AlgebraicProduct") inference.implication = Implication::kProduct;
-      else cursor_.fail(implication_->token, "implication '" + implication_->text + "' is not supported; expected Minimum or AlgebraicProduct");
-      if (!aggregation_ || aggregation_->text == "none")
-        cursor_.fail(aggregation_ ? aggregation_->token : output_token_, "a Mamdani output needs an aggregation; expected Maximum or UnboundedSum");
-      if (aggregation_->text == "Maximum") inference.aggregation = Aggregation::kMax;
-      else if (aggregation_->text == "UnboundedSum") inference.aggregation = Aggregation::kSum;
-      else cursor_.fail(aggregation_->token, "aggregation '" + aggregation_->text + "' is not supported; expected Maximum or UnboundedSum");
-    } else {
-      if (d == "WeightedAverage") inference.defuzzifier = Defuzzifier::kWeightedAverage;
-      else if (d == "WeightedSum") inference.defuzzifier = Defuzzifier::kWeightedSum;
-      else cursor_.fail(defuzzifier_->token, "defuzzifier '" + d + "' does not suit Constant/Linear output terms; expected WeightedAverage or WeightedSum");
-      if (weighted_type_ && weighted_type_->text != "TakagiSugeno" && weighted_type_->text != "Automatic")
-        cursor_.fail(weighted_type_->token, "defuzzifier type '" + weighted_type_->text + "' is not supported; expected TakagiSugeno");
-      if (aggregation_ && aggregation_->text != "none" && aggregation_->text != "UnboundedSum") {
-        if (aggregation_->text != "Maximum")
-          cursor_.fail(aggregation_->token, "aggregation '" + aggregation_->text + "' is not supported for Constant/Linear terms; expected none");
-        if (!consequents_unique(spec_))
-          cursor_.fail(aggregation_->token, "aggregation 'Maximum' merges the rules of one output term by max, and "
-                                            "flcgen sums every rule's weight; expected none");
-      }
-    }
-    if (lock_range_ && lock_range_->text == "true" &&
-        (spec_.output.kind == OutputKind::kLinear || inference.defuzzifier == Defuzzifier::kWeightedSum))
-      cursor_.fail(lock_range_->token, "lock-range: true clamps the output into its range, which flcgen does not do; expected false");
+    if (spec_.inputs.empty()) fail({path_, 1, 1}, "expected at least one InputVariable");
+    if (spec_.outputs.empty()) fail({path_, 1, 1}, "expected at least one OutputVariable");
+    if (spec_.blocks.empty()) fail({path_, 1, 1}, "expected a RuleBlock with the rules");
+    if (spec_.rules.empty()) fail(spec_.blocks[0].where, "the rule blocks hold no rules; expected at least one");
   }
 
-  std::string description_;
-  TokenCursor cursor_;
+  std::vector<Line> lines_;
+  std::string path_;
   Spec spec_;
-  bool output_seen_ = false, rule_block_seen_ = false;
-  Token output_token_;
-  std::vector<TermLine> output_terms_;
-  std::optional<Choice> aggregation_, defuzzifier_, weighted_type_, conjunction_, disjunction_, implication_, lock_range_;
-  std::optional<Choice> uses_and_, uses_or_;
-  int resolution_ = 100;  // fuzzylite's default
+  NameScope variables_;
+  std::vector<OutputDraft> outputs_;
 };
 
 }  // namespace

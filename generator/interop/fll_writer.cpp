@@ -1,7 +1,10 @@
-// Writes a Spec in fuzzylite's FLL, the layout of fuzzylite 6's FllExporter.
+// Writes a Spec in fuzzylite's FLL, the layout of fuzzylite 6's FllExporter, every number in the
+// shortest text that reads back as the same double.
+#include <algorithm>
 #include <sstream>
 
 #include "interop/interop_detail.hpp"
+#include "spec/rule_text.hpp"
 
 namespace flcgen::interop::detail {
 namespace {
@@ -14,102 +17,115 @@ bool is_fuzzylite_keyword(const std::string& word) {
   return false;
 }
 
-void check_name(const std::string& name, const SourceLocation& where, const std::string& what) {
-  if (is_fuzzylite_keyword(name))
-    export_error(where, what + " '" + name + "' is a keyword of fuzzylite's rule language; rename it to export as .fll");
-}
-
-const char* defuzzifier_class(Defuzzifier d) {
-  switch (d) {
-    case Defuzzifier::kWeightedAverage: return "WeightedAverage";
-    case Defuzzifier::kWeightedSum: return "WeightedSum";
-    case Defuzzifier::kCentroid: return "Centroid";
-    case Defuzzifier::kBisector: return "Bisector";
-    case Defuzzifier::kMeanOfMaximum: return "MeanOfMaximum";
-    case Defuzzifier::kSmallestOfMaximum: return "SmallestOfMaximum";
-    case Defuzzifier::kLargestOfMaximum: return "LargestOfMaximum";
-  }
-  return "?";
-}
-
 }  // namespace
 
-std::string fuzzylite_rule_text(const Spec& spec, const Rule& rule) {
-  std::string text = "if";
-  bool first = true;
-  for (size_t i = 0; i < spec.inputs.size(); ++i) {
-    if (rule.antecedent[i] == Rule::kAnyTerm) continue;
-    if (!first) text += rule.connective == Connective::kAnd ? " and" : " or";
-    first = false;
-    text += " " + spec.inputs[i].name + " is " + spec.inputs[i].terms[static_cast<size_t>(rule.antecedent[i])].name;
+// The spec with every name a fuzzylite file can hold back in place of its flcgen name: the label
+// (the name in the file it came from) when it is one of fuzzylite's names ([A-Za-z0-9_.]).
+Spec with_fuzzylite_names(const Spec& spec) {
+  Spec named = spec;
+  const auto rename = [](auto& item) {
+    if (!item.label.empty() && !is_fuzzylite_keyword(item.label) &&
+        std::all_of(item.label.begin(), item.label.end(), [](char c) {
+          return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.';
+        }))
+      item.name = item.label;
+  };
+  for (InputVariable& input : named.inputs) {
+    rename(input);
+    for (Term& term : input.terms) rename(term);
   }
-  if (first) export_error(rule.where, "a rule that tests no input cannot be written in fuzzylite's rule language");
-  return text + " then " + spec.output.name + " is " + spec.output.terms[static_cast<size_t>(rule.consequent)].name;
+  for (OutputVariable& output : named.outputs) {
+    rename(output);
+    for (OutputTerm& term : output.terms) rename(term);
+  }
+  const auto check = [](const std::string& name, const SourceLocation& where, const std::string& what) {
+    if (is_fuzzylite_keyword(name))
+      export_error(where, what + " '" + name + "' is a keyword of fuzzylite's rule language; rename it to export");
+  };
+  for (const InputVariable& input : named.inputs) {
+    check(input.name, input.where, "input");
+    for (const Term& term : input.terms) check(term.name, term.where, "term");
+  }
+  for (const OutputVariable& output : named.outputs) {
+    check(output.name, output.where, "output");
+    for (const OutputTerm& term : output.terms) check(term.name, term.where, "term");
+  }
+  return named;
 }
 
-std::string write_fll(const Spec& spec) {
-  const bool mamdani = spec.is_mamdani();
-  const OutputVariable& output = spec.output;
-  if (mamdani && spec.inference.sampling != Inference::Sampling::kMidpoint)
-    export_error(output.where, "output '" + output.name + "': fuzzylite samples a Mamdani output at the midpoints of " +
-                                   std::to_string(spec.inference.resolution) +
-                                   " cells and the spec samples both ends; expected inference sampling: midpoint");
-  for (const InputVariable& input : spec.inputs) {
-    check_name(input.name, input.where, "input");
-    for (const Term& term : input.terms) check_name(term.name, term.where, "term");
+// What fuzzylite's reading of a controller cannot hold: MATLAB's defuzzifiers and sampling, and
+// MATLAB's complemented Mamdani conclusions. `format` names the file kind in messages.
+void check_fuzzylite_semantics(const Spec& spec, const std::string& format) {
+  for (const OutputVariable& output : spec.outputs) {
+    if (output.kind != OutputKind::kMamdani) continue;
+    if (output.sampling != Sampling::kMidpoint)
+      export_error(output.where, "output '" + output.name + "': fuzzylite samples a Mamdani output at the midpoints "
+                                 "of equal cells and this spec samples both ends (MATLAB's linspace); " + format +
+                                 " cannot say so (expected sampling: midpoint)");
+    if (spec.semantics == Semantics::kMatlab && output.defuzzifier != Defuzzifier::kCentroid)
+      export_error(output.where, "output '" + output.name + "': MATLAB's " + defuzzifier_name(output.defuzzifier) +
+                                 " differs from fuzzylite's, and " + format + " files are read by fuzzylite's rules");
   }
-  check_name(output.name, output.where, "output");
-  for (const OutputTerm& term : output.terms) check_name(term.name, term.where, "term");
+  for (const Rule& rule : spec.rules)
+    for (const Conclusion& c : rule.conclusions)
+      if (c.complement)
+        export_error(c.where, "a complemented Mamdani conclusion (MATLAB's negative consequent) has no " + format +
+                                  " form: fuzzylite's 'not' applies to the rule's degree");
+}
 
+std::string write_fll(const Spec& original) {
+  check_fuzzylite_semantics(original, "FLL");
+  const Spec spec = with_fuzzylite_names(original);
   std::ostringstream out;
-  out << "Engine: " << spec.name << "\n";
-  if (!spec.description.empty()) {
-    std::string description = spec.description;
-    for (char& c : description)
-      if (c == '\n' || c == '\r' || c == '#') c = ' ';
-    out << "  description: " << description << "\n";
-  }
+  out << "Engine: " << written_name(spec) << "\n";
+  if (!spec.description.empty()) out << "description: " << spec.description << "\n";
   for (const InputVariable& input : spec.inputs) {
-    out << "InputVariable: " << input.name << "\n"
-        << "  enabled: true\n"
-        << "  range: " << number_text(input.min) << " " << number_text(input.max) << "\n"
-        << "  lock-range: true\n";  // flcgen clamps every input into its range
+    out << "InputVariable: " << input.name << "\n";
+    if (!input.description.empty()) out << "  description: " << input.description << "\n";
+    out << "  enabled: " << (input.enabled ? "true" : "false") << "\n";
+    out << "  range: " << number_text(input.min) << " " << number_text(input.max) << "\n";
+    out << "  lock-range: " << (input.lock_range ? "true" : "false") << "\n";
     for (const Term& term : input.terms)
-      out << "  term: " << term.name << " " << fuzzylite_term_text(term, input.min, input.max) << "\n";
+      out << "  term: " << term.name << " " << fuzzylite_set_text(term, input.min, input.max) << "\n";
   }
-  out << "OutputVariable: " << output.name << "\n"
-      << "  enabled: true\n"
-      << "  range: " << number_text(output.min) << " " << number_text(output.max) << "\n"
-      << "  lock-range: false\n";
-  if (mamdani)
-    out << "  aggregation: " << (spec.inference.aggregation == Aggregation::kMax ? "Maximum" : "UnboundedSum") << "\n"
-        << "  defuzzifier: " << defuzzifier_class(spec.inference.defuzzifier) << " " << spec.inference.resolution << "\n";
-  else  // no aggregation: fuzzylite then weighs every fired rule on its own, as flcgen does
-    out << "  aggregation: none\n"
-        << "  defuzzifier: " << defuzzifier_class(spec.inference.defuzzifier) << " TakagiSugeno\n";
-  out << "  default: " << number_text(output.default_value) << "\n"
-      << "  lock-previous: false\n";
-  for (const OutputTerm& term : output.terms) {
-    out << "  term: " << term.name << " ";
-    switch (output.kind) {
-      case OutputKind::kMamdani: out << fuzzylite_term_text(term.set, output.min, output.max); break;
-      case OutputKind::kConstant: out << "Constant " << number_text(term.value); break;
-      case OutputKind::kLinear:
-        out << "Linear";
-        for (double c : term.coefficients) out << " " << number_text(c);
-        out << " " << number_text(term.value);
-        break;
-    }
+  for (const OutputVariable& output : spec.outputs) {
+    out << "OutputVariable: " << output.name << "\n";
+    if (!output.description.empty()) out << "  description: " << output.description << "\n";
+    out << "  enabled: " << (output.enabled ? "true" : "false") << "\n";
+    out << "  range: " << number_text(output.min) << " " << number_text(output.max) << "\n";
+    out << "  lock-range: " << (output.lock_range ? "true" : "false") << "\n";
+    out << "  aggregation: " << (output.aggregation ? fuzzylite_snorm(*output.aggregation) : "none") << "\n";
+    out << "  defuzzifier: " << fuzzylite_defuzzifier(output.defuzzifier);
+    if (output.kind == OutputKind::kMamdani) out << " " << output.resolution;
+    if (output.kind == OutputKind::kSugeno) out << " TakagiSugeno";
+    if (output.kind == OutputKind::kTsukamoto) out << " Tsukamoto";
     out << "\n";
+    out << "  default: " << number_text(output.default_value) << "\n";
+    out << "  lock-previous: " << (output.lock_previous ? "true" : "false") << "\n";
+    for (const OutputTerm& term : output.terms) {
+      if (term.form == OutputTerm::Form::kLinear && term.coefficients.size() != spec.inputs.size())
+        export_error(term.where, "term '" + term.name + "': a Linear term needs one coefficient per input");
+      out << "  term: " << term.name << " " << fuzzylite_output_term_text(spec, output, term) << "\n";
+    }
   }
-  out << "RuleBlock: rules\n"
-      << "  enabled: true\n"
-      << "  conjunction: " << (spec.inference.and_operator == AndOperator::kMin ? "Minimum" : "AlgebraicProduct") << "\n"
-      << "  disjunction: " << (spec.inference.or_operator == OrOperator::kMax ? "Maximum" : "AlgebraicSum") << "\n"
-      << "  implication: "
-      << (!mamdani ? "none" : spec.inference.implication == Implication::kMin ? "Minimum" : "AlgebraicProduct") << "\n"
-      << "  activation: General\n";
-  for (const Rule& rule : spec.rules) out << "  rule: " << fuzzylite_rule_text(spec, rule) << "\n";
+  for (size_t b = 0; b < spec.blocks.size(); ++b) {
+    const RuleBlock& block = spec.blocks[b];
+    out << "RuleBlock: " << block.name << "\n";
+    if (!block.description.empty()) out << "  description: " << block.description << "\n";
+    out << "  enabled: " << (block.enabled ? "true" : "false") << "\n";
+    out << "  conjunction: " << fuzzylite_tnorm(block.conjunction) << "\n";
+    out << "  disjunction: " << fuzzylite_snorm(block.disjunction) << "\n";
+    out << "  implication: " << fuzzylite_tnorm(block.implication) << "\n";
+    out << "  activation: " << fuzzylite_activation_text(block.activation) << "\n";
+    for (const Rule& rule : spec.rules) {
+      if (rule.block != static_cast<int>(b)) continue;
+      if (!rule.enabled)
+        export_error(rule.where, "a disabled rule has no FLL form (fuzzylite's rules are all enabled when read)");
+      if (rule.antecedent.propositions.empty())
+        export_error(rule.where, "a rule that tests nothing cannot be written in fuzzylite's rule language");
+      out << "  rule: " << rule_text(rule, spec) << "\n";
+    }
+  }
   return out.str();
 }
 

@@ -45,8 +45,7 @@ Spec import_text(const std::string& text, const std::string& path, Format format
   }
   spec.source_path = path;
   spec.prefix = spec.name;
-  spec.robot = detail::placeholder_robot();
-  spec.guidance = detail::placeholder_guidance();
+  detail::finish_import(spec);
   return spec;
 }
 
@@ -64,8 +63,6 @@ std::string export_text(const Spec& spec, Format format) {
   return "";
 }
 
-namespace detail {
-
 Robot placeholder_robot() {
   Robot robot;
   robot.wheel_radius_m = 0.075;
@@ -80,5 +77,4 @@ Guidance placeholder_guidance() {
   return guidance;
 }
 
-}  // namespace detail
 }  // namespace flcgen::interop

@@ -1,9 +1,9 @@
 // Interoperability with the fuzzy-logic tools users already have: MATLAB/Octave .fis, fuzzylite
 // .fll and IEC 61131-7 FCL, read into a flcgen Spec and written back from one.
 //
-// Import is exact or it fails: a construct flcgen cannot represent (a hedge, a rule weight other
-// than 1, an unknown term type, ...) is a SpecError that names the construct and its
-// file:line:col, never a silent approximation.
+// Import keeps each format's meaning: a .fis file MATLAB's, an .fll or .fcl file fuzzylite 6's
+// (Spec::semantics). It is exact or it fails: a construct flcgen cannot represent is a SpecError
+// that names the construct and its file:line:col, never a silent approximation.
 #pragma once
 
 #include <optional>
@@ -28,6 +28,11 @@ Spec import_file(const std::string& path, std::optional<Format> format = std::nu
 // Writes a controller; throws SpecError (at the offending term or rule) when the format cannot
 // express something the spec uses.
 std::string export_text(const Spec& spec, Format format);
+
+// The paper's robot and look-ahead, for an imported controller whose inputs are given the robot
+// simulator's roles (`flcgen import --role`): the formats have no place for a robot.
+Robot placeholder_robot();
+Guidance placeholder_guidance();
 
 // The flcgen YAML spec text for a Spec (what `flcgen import -o SPEC.yaml` writes); loading it
 // back with load_spec gives the same controller.

@@ -1,6 +1,8 @@
 // What the readers and writers of generator/interop share; not part of the interop API.
 #pragma once
 
+#include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -16,51 +18,93 @@ std::string write_fis(const Spec& spec);
 std::string write_fll(const Spec& spec);
 std::string write_fcl(const Spec& spec);
 
-// The shortest text that reads back as the same double (common/number_format).
+// The shortest text that reads back as the same double (common/number_format); "nan", "inf",
+// "-inf" for those.
 std::string number_text(double value);
 // [A-Za-z_][A-Za-z0-9_]*, what a flcgen spec accepts as a name.
 bool is_identifier(const std::string& text);
-// A name from a file, or a SpecError at the token saying why flcgen cannot take it.
-std::string checked_name(const TokenCursor& cursor, const Token& token, const std::string& what);
-// A flcgen name made from free text (a system or file name; any .fis name, since .fis rules
-// refer to terms by index): other characters become '_', a leading digit gets a '_' before it.
+// A flcgen name made from free text: other characters (and every byte of a non-ASCII or
+// non-UTF-8 character) become '_', a leading digit gets a '_' before it.
 std::string sanitized_name(const std::string& text);
 std::string file_stem(const std::string& path);
 
-// True when no two rules share a consequent term: then an aggregation that merges the rules of
-// one term (max) gives what flcgen's per-rule sum gives.
-bool consequents_unique(const Spec& spec);
+// Names from a file made flcgen identifiers, distinct within one scope (the variables of a
+// controller, the terms of a variable): a clash gets _2, _3, ... The label keeps the file's name
+// when it differs, so an export writes it back.
+class NameScope {
+ public:
+  // Sets `name` and `label` from the file's text.
+  void take(const std::string& text, std::string& name, std::string& label);
 
-// The index of the input a rule being read names; an unknown name is an error at the token.
-int rule_input(const TokenCursor& cursor, const Spec& spec, const Token& variable);
-
-// Records "variable is term" in a rule being read (.fll and .fcl rules name their terms): an
-// unknown term, or a second test of the same input, is an error at the token.
-void add_antecedent(const TokenCursor& cursor, const Spec& spec, Rule& rule, int input, const Token& variable,
-                    const Token& term);
-
-// A term written as a fuzzylite class, "Class p1 p2 ..." (FLL, and fuzzylite's FCL dialect).
-struct FuzzyliteTerm {
-  enum class Kind { kShape, kConstant, kLinear } kind = Kind::kShape;
-  Term term;                    // kShape
-  std::vector<double> values;   // kConstant: {c}; kLinear: c1 ... cn c0
+ private:
+  std::set<std::string> used_;
 };
-// class_token names the class; parameters are its numbers. Throws at class_token for an unknown
-// or unsupported class, a wrong count or a height other than 1.
-FuzzyliteTerm fuzzylite_term(const TokenCursor& cursor, const Token& class_token, const std::string& name,
-                             const std::vector<double>& parameters, const std::vector<Token>& parameter_tokens);
-// "Triangle 0 0.5 1"; a shoulder with a vertical edge becomes a Trapezoid reaching the range end.
-std::string fuzzylite_term_text(const Term& term, double range_min, double range_max);
-// "if a is X and b is Y then z is W", the untested inputs left out (FLL and FCL rules).
-std::string fuzzylite_rule_text(const Spec& spec, const Rule& rule);
+// The name a writer gives an item: its label when it has one (the name in the file it came
+// from), else its name.
+template <typename T>
+const std::string& written_name(const T& item) {
+  return item.label.empty() ? item.name : item.label;
+}
+
+// A number as fuzzylite reads one (Op::toScalar): decimal, or nan / inf / -inf. False when the
+// text is not a number.
+bool parse_fuzzylite_number(const std::string& text, double* value);
+
+// A word of a line and where it starts.
+struct Word {
+  std::string text;
+  SourceLocation where;
+};
+// The words of `text`, which starts at `where`, split at spaces and tabs.
+std::vector<Word> split_words(const std::string& text, const SourceLocation& where);
+
+// A term written as a fuzzylite class, "Class p1 p2 ... [height]" (FLL, and fuzzylite's FCL
+// dialect), read into flcgen's model.
+struct FuzzyliteTerm {
+  enum class Kind { kSet, kConstant, kLinear, kFunction } kind = Kind::kSet;
+  Term set;                          // kSet (also the set a Constant stands for in a Mamdani output)
+  double constant = 0.0;             // kConstant
+  std::vector<double> coefficients;  // kLinear: as written, one per input then an optional constant
+  std::string formula;               // kFunction
+  SourceLocation formula_where;
+};
+// `words[0]` is the class; the rest its parameters; `rest` is the text after the class (a
+// Function's formula). Throws a SpecError at the offending word for an unknown class or a wrong
+// parameter.
+FuzzyliteTerm fuzzylite_term(const std::string& name, const std::vector<Word>& words, const std::string& rest,
+                             const SourceLocation& rest_where);
+// "Triangle 0 0.5 1", a shoulder as a Ramp (or a Trapezoid when its edge is vertical), the height
+// last when it is not 1.
+std::string fuzzylite_set_text(const Term& term, double range_min, double range_max);
+// An output term as a fuzzylite class: Constant, Linear, Function, or its set.
+std::string fuzzylite_output_term_text(const Spec& spec, const OutputVariable& output, const OutputTerm& term);
+
+// fuzzylite's class names of the norms, defuzzifiers and activations, and back.
+const char* fuzzylite_tnorm(TNorm op);
+const char* fuzzylite_snorm(SNorm op);
+std::optional<TNorm> tnorm_from_fuzzylite(const std::string& name);
+std::optional<SNorm> snorm_from_fuzzylite(const std::string& name);
+std::string fuzzylite_tnorm_names();
+std::string fuzzylite_snorm_names();
+const char* fuzzylite_defuzzifier(Defuzzifier d);
+std::optional<Defuzzifier> defuzzifier_from_fuzzylite(const std::string& name);
+// "General", "First 2 0.5", "Threshold >= 0.5"
+std::string fuzzylite_activation_text(const Activation& activation);
+
+// The spec with each name a fuzzylite file can hold (the label, the name in the file it came
+// from, when it is of [A-Za-z0-9_.]) in place of its flcgen name; a name that is a keyword of
+// fuzzylite's rules is an export error.
+Spec with_fuzzylite_names(const Spec& spec);
+// What fuzzylite's reading cannot hold (MATLAB's Mamdani defuzzifiers and sampling, complemented
+// conclusions): an export error naming the format.
+void check_fuzzylite_semantics(const Spec& spec, const std::string& format);
 
 // What a writer throws when its format cannot say what the spec means: a SpecError at the term,
 // rule or output concerned.
 [[noreturn]] void export_error(const SourceLocation& where, const std::string& message);
 
-// What an imported spec gets for the sections the formats have no place for, so that it loads
-// and simulates: the paper's robot and look-ahead (spec_to_yaml says they came from no source).
-Robot placeholder_robot();
-Guidance placeholder_guidance();
+// Finishes an imported spec: compiles its formulas and checks it as load_spec would, so an import
+// never writes a spec that does not load.
+void finish_import(Spec& spec);
 
 }  // namespace flcgen::interop::detail

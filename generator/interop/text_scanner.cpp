@@ -33,12 +33,14 @@ class Lexer {
         while (i_ < text_.size() && text_[i_] != '\n') advance(1);
         continue;
       }
-      if (rules_.block_comments && starts("(*")) {
+      if (rules_.block_comments && (starts("(*") || starts("/*"))) {
         const int line = line_, column = column_;
+        const char* close = starts("(*") ? "*)" : "*/";
         advance(2);
-        while (i_ < text_.size() && !starts("*)")) advance(1);
+        while (i_ < text_.size() && !starts(close)) advance(1);
         if (i_ >= text_.size())
-          throw SpecError({path_, line, column}, "unclosed comment; expected '*)' before the end of the file");
+          throw SpecError({path_, line, column},
+                          std::string("unclosed comment; expected '") + close + "' before the end of the file");
         advance(2);
         continue;
       }

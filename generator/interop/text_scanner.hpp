@@ -27,7 +27,7 @@ struct Token {
 struct LexerRules {
   std::string line_comment_chars;  // each starts a comment that runs to the end of the line ("%#")
   bool double_slash_comments = false;  // "// ..."
-  bool block_comments = false;         // "(* ... *)", IEC 61131-3
+  bool block_comments = false;         // "(* ... *)", IEC 61131-3, and "/* ... */", as jFuzzyLogic writes them
   bool quoted_strings = false;         // '...'
   bool newlines = true;                // emit kNewline tokens (line-oriented formats)
 };

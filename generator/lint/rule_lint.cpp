@@ -27,7 +27,8 @@ std::vector<double> probe_points(const InputVariable& input) {
   std::set<double> edges = {input.min, input.max};
   for (const Term& term : input.terms) {
     if (term.piecewise_linear()) {
-      for (int k = 0; k < term.point_count(); ++k) edges.insert(term.points[k]);
+      for (double point : term.breakpoints())
+        if (point >= input.min && point <= input.max) edges.insert(point);
       continue;
     }
     const Support s = support(term, input.min, input.max);
@@ -43,6 +44,9 @@ std::vector<double> probe_points(const InputVariable& input) {
   return probes;
 }
 
+// Per output: a point of the input domain where no rule concluding on it fires. With a number
+// as its default the output silently falls back to it there: an error. With NaN (fuzzylite's
+// `default: nan`) or lock_previous that is the controller's stated meaning: a warning.
 void lint_coverage(const Spec& spec, std::vector<LintFinding>& findings) {
   const Engine engine(spec);
   std::vector<std::vector<double>> probes;
@@ -58,27 +62,37 @@ void lint_coverage(const Spec& spec, std::vector<LintFinding>& findings) {
                             std::to_string(kMaxProbes)));
     return;
   }
+  const size_t outputs = spec.outputs.size();
+  std::vector<size_t> gaps(outputs, 0);
+  std::vector<std::string> first_gap(outputs);
   std::vector<size_t> pick(spec.inputs.size(), 0);
   std::vector<double> x(spec.inputs.size());
-  size_t gaps = 0;
-  std::string first_gap;
   for (size_t done = 0; done < total; ++done) {
     for (size_t i = 0; i < x.size(); ++i) x[i] = probes[i][pick[i]];
-    if (!(engine.total_weight(x.data()) > 0.0)) {
-      if (gaps++ == 0)
+    for (size_t o = 0; o < outputs; ++o) {
+      if (engine.fires(x.data(), static_cast<int>(o))) continue;
+      if (gaps[o]++ == 0)
         for (size_t i = 0; i < x.size(); ++i)
-          first_gap += (i ? ", " : "") + spec.inputs[i].name + " = " + format_number(x[i]);
+          first_gap[o] += (i ? ", " : "") + spec.inputs[i].name + " = " + format_number(x[i]);
     }
     for (size_t i = x.size(); i-- > 0;) {
       if (++pick[i] < probes[i].size()) break;
       pick[i] = 0;
     }
   }
-  if (gaps > 0)
-    findings.push_back(spec_wide(LintFinding::Severity::kError, spec,
-                        "no rule fires at " + first_gap + " (" + std::to_string(gaps) + " of " +
-                            std::to_string(total) + " probe points; the output falls back to the default " +
-                            format_number(spec.output.default_value) + ")"));
+  for (size_t o = 0; o < outputs; ++o) {
+    if (gaps[o] == 0) continue;
+    const OutputVariable& output = spec.outputs[o];
+    const bool stated = output.default_value != output.default_value || output.lock_previous;
+    const std::string fallback =
+        output.lock_previous ? "keeps its previous value (lock_previous), NaN before the first"
+        : output.default_value != output.default_value ? "is NaN (its default)"
+                                                       : "falls back to the default " + format_number(output.default_value);
+    findings.push_back(spec_wide(stated ? LintFinding::Severity::kWarning : LintFinding::Severity::kError, spec,
+                                 "no rule " + std::string(outputs > 1 ? "for output '" + output.name + "' " : "") +
+                                     "fires at " + first_gap[o] + " (" + std::to_string(gaps[o]) + " of " +
+                                     std::to_string(total) + " probe points; the output " + fallback + ")"));
+  }
 }
 
 struct Cell {
@@ -86,15 +100,16 @@ struct Cell {
   double value;
 };
 
-std::string rule_text(const Spec& spec, const Rule& rule) {
+// "rule (heading_error SL, velocity M) -> R"
+std::string flat_rule_text(const Spec& spec, const FlatAntecedent& flat, const OutputVariable& output, int term) {
   std::string out = "rule (";
   bool first = true;
   for (size_t i = 0; i < spec.inputs.size(); ++i) {
-    if (rule.antecedent[i] == Rule::kAnyTerm) continue;
-    out += (first ? "" : ", ") + spec.inputs[i].name + " " + spec.inputs[i].terms[rule.antecedent[i]].name;
+    if (flat.terms[i] == Rule::kAnyTerm) continue;
+    out += (first ? "" : ", ") + spec.inputs[i].name + " " + spec.inputs[i].terms[static_cast<size_t>(flat.terms[i])].name;
     first = false;
   }
-  return out + ") -> " + spec.output.terms[rule.consequent].name;
+  return out + ") -> " + output.terms[static_cast<size_t>(term)].name;
 }
 
 int sign(double v) { return (v > 0) - (v < 0); }
@@ -115,16 +130,23 @@ double sampled_centroid(const Term& term, double lo, double hi) {
 // Where a term lies along its input, to order the terms: the middle of its breakpoints, or for a
 // smooth term its centroid over the input's range.
 double term_center(const Term& term, const InputVariable& input) {
-  if (term.piecewise_linear()) return 0.5 * (term.points[0] + term.points[term.point_count() - 1]);
+  const std::vector<double> points = term.breakpoints();
+  if (!points.empty()) return 0.5 * (points.front() + points.back());
   return sampled_centroid(term, input.min, input.max);
 }
 
-// The number the monotonicity lint compares for each output term: the constant, or a Mamdani
-// set's centroid over the output's range.
-std::vector<double> output_term_values(const Spec& spec) {
+// The number the monotonicity lint compares for each output term: the constant, or a set's
+// centroid over the output's range. Empty when the terms have no one value (linear, formulas).
+std::vector<double> output_term_values(const OutputVariable& output) {
   std::vector<double> values;
-  for (const OutputTerm& term : spec.output.terms)
-    values.push_back(spec.is_mamdani() ? sampled_centroid(term.set, spec.output.min, spec.output.max) : term.value);
+  for (const OutputTerm& term : output.terms) {
+    if (term.form == OutputTerm::Form::kSet)
+      values.push_back(sampled_centroid(term.set, output.min, output.max));
+    else if (term.form == OutputTerm::Form::kConstant)
+      values.push_back(term.value);
+    else
+      return {};
+  }
   return values;
 }
 
@@ -141,29 +163,32 @@ std::vector<bool> longest_monotone(const std::vector<double>& values, int direct
       }
   std::vector<bool> kept(n, false);
   int at = static_cast<int>(std::max_element(length.begin(), length.end()) - length.begin());
-  for (; at >= 0; at = previous[at]) kept[at] = true;
+  for (; at >= 0; at = previous[static_cast<size_t>(at)]) kept[static_cast<size_t>(at)] = true;
   return kept;
 }
 
-// Lines of the rule grid along each input axis (the other inputs' terms fixed). A cell is flagged
-// when it is the odd one out of its line: the rest of the line is monotone without it, or every
-// other cell of the line turns the other way (output of the opposite sign).
-// Linear outputs have no one value per term, and OR rules are no cells of the grid: neither is
-// checked.
-void lint_monotonicity(const Spec& spec, std::vector<LintFinding>& findings) {
-  if (spec.output.kind == OutputKind::kLinear) return;
-  for (const Rule& rule : spec.rules)
-    if (rule.connective == Connective::kOr &&
-        std::count_if(rule.antecedent.begin(), rule.antecedent.end(), [](int t) { return t != Rule::kAnyTerm; }) > 1)
-      return;
-  const std::vector<double> term_value = output_term_values(spec);
+// Lines of one output's rule grid along each input axis (the other inputs' terms fixed). A cell
+// is flagged when it is the odd one out of its line: the rest of the line is monotone without it,
+// or every other cell of the line turns the other way (output of the opposite sign).
+// Only a complete grid of plain AND rules (one per combination of terms) is checked.
+void lint_monotonicity(const Spec& spec, int output_index, std::vector<LintFinding>& findings) {
+  const OutputVariable& output = spec.outputs[static_cast<size_t>(output_index)];
+  const std::vector<double> term_value = output_term_values(output);
+  if (term_value.empty()) return;
   const size_t n = spec.inputs.size();
-  std::map<std::vector<int>, const Rule*> grid;
+  std::map<std::vector<int>, std::pair<const Rule*, int>> grid;  // -> rule, output term
   size_t combinations = 1;
   for (const InputVariable& input : spec.inputs) combinations *= input.terms.size();
   for (const Rule& rule : spec.rules) {
-    if (std::find(rule.antecedent.begin(), rule.antecedent.end(), Rule::kAnyTerm) != rule.antecedent.end()) return;
-    grid[rule.antecedent] = &rule;
+    const auto conclusion = std::find_if(rule.conclusions.begin(), rule.conclusions.end(),
+                                         [&](const Conclusion& c) { return c.output == output_index; });
+    if (conclusion == rule.conclusions.end()) continue;
+    const std::optional<FlatAntecedent> flat = flat_antecedent(rule, n);
+    if (!flat || flat->connective != FlatAntecedent::Connective::kAnd || !conclusion->hedges.empty() ||
+        std::find(flat->terms.begin(), flat->terms.end(), Rule::kAnyTerm) != flat->terms.end() ||
+        std::find(flat->negated.begin(), flat->negated.end(), true) != flat->negated.end())
+      return;
+    grid[flat->terms] = {&rule, conclusion->term};
   }
   if (grid.size() != combinations) return;  // monotonicity is defined on a complete grid only
 
@@ -187,12 +212,15 @@ void lint_monotonicity(const Spec& spec, std::vector<LintFinding>& findings) {
       for (int t : order[axis]) {
         std::vector<int> key = fixed;
         key[axis] = t;
-        const Rule* rule = grid.at(key);
-        line.push_back({rule, term_value[static_cast<size_t>(rule->consequent)]});
+        const auto& [rule, term] = grid.at(key);
+        line.push_back({rule, term_value[static_cast<size_t>(term)]});
       }
       std::string where_line;
       for (size_t i = 0; i < n; ++i)
-        if (i != axis) where_line += (where_line.empty() ? "" : ", ") + spec.inputs[i].name + " " + spec.inputs[i].terms[fixed[i]].name;
+        if (i != axis)
+          where_line += (where_line.empty() ? "" : ", ") + spec.inputs[i].name + " " +
+                        spec.inputs[i].terms[static_cast<size_t>(fixed[i])].name;
+      if (where_line.empty()) where_line = "the rule line";
 
       std::vector<double> values;
       for (const Cell& c : line) values.push_back(c.value);
@@ -216,7 +244,7 @@ void lint_monotonicity(const Spec& spec, std::vector<LintFinding>& findings) {
         }
         if (s != 0 && same == 0 && opposite >= 2)
           reasons[line[k].rule].push_back("every other cell of " + where_line + " turns the other way (" +
-                                          (s > 0 ? "negative" : "positive") + " " + spec.output.name + ")");
+                                          (s > 0 ? "negative" : "positive") + " " + output.name + ")");
       }
 
       size_t i = 0;
@@ -231,8 +259,12 @@ void lint_monotonicity(const Spec& spec, std::vector<LintFinding>& findings) {
   for (const Rule& rule : spec.rules) {
     auto found = reasons.find(&rule);
     if (found == reasons.end()) continue;
-    std::string message = rule_text(spec, rule) + " (" +
-                          (spec.is_mamdani() ? "centroid " : "") + format_number(term_value[rule.consequent]) +
+    const FlatAntecedent flat = *flat_antecedent(rule, n);
+    const int term = std::find_if(rule.conclusions.begin(), rule.conclusions.end(),
+                                  [&](const Conclusion& c) { return c.output == output_index; })->term;
+    std::string message = flat_rule_text(spec, flat, output, term) + " (" +
+                          (output.kind != OutputKind::kSugeno ? "centroid " : "") +
+                          format_number(term_value[static_cast<size_t>(term)]) +
                           ") breaks the monotone pattern of the rule table: ";
     for (size_t k = 0; k < found->second.size(); ++k) message += (k ? "; " : "") + found->second[k];
     findings.push_back({LintFinding::Severity::kWarning, rule.where, message});
@@ -240,22 +272,29 @@ void lint_monotonicity(const Spec& spec, std::vector<LintFinding>& findings) {
 }
 
 void lint_unused(const Spec& spec, std::vector<LintFinding>& findings) {
+  std::vector<std::vector<bool>> input_used(spec.inputs.size()), output_used(spec.outputs.size());
+  for (size_t i = 0; i < spec.inputs.size(); ++i) input_used[i].assign(spec.inputs[i].terms.size(), false);
+  for (size_t o = 0; o < spec.outputs.size(); ++o) output_used[o].assign(spec.outputs[o].terms.size(), false);
+  for (const Rule& rule : spec.rules) {
+    for (const Proposition& p : rule.antecedent.propositions) {
+      if (!p.hedges.empty() && p.hedges.back() == Hedge::kAny) continue;
+      (p.on_output ? output_used : input_used)[static_cast<size_t>(p.variable)][static_cast<size_t>(p.term)] = true;
+    }
+    for (const Conclusion& c : rule.conclusions) output_used[static_cast<size_t>(c.output)][static_cast<size_t>(c.term)] = true;
+  }
   for (size_t i = 0; i < spec.inputs.size(); ++i)
-    for (size_t t = 0; t < spec.inputs[i].terms.size(); ++t) {
-      const bool used = std::any_of(spec.rules.begin(), spec.rules.end(),
-                                    [&](const Rule& r) { return r.antecedent[i] == static_cast<int>(t); });
-      if (!used)
+    for (size_t t = 0; t < spec.inputs[i].terms.size(); ++t)
+      if (!input_used[i][t])
         findings.push_back({LintFinding::Severity::kWarning, spec.inputs[i].terms[t].where,
                             "term '" + spec.inputs[i].terms[t].name + "' of input '" + spec.inputs[i].name +
                                 "' is not used by any rule"});
-    }
-  for (size_t t = 0; t < spec.output.terms.size(); ++t) {
-    const bool used = std::any_of(spec.rules.begin(), spec.rules.end(),
-                                  [&](const Rule& r) { return r.consequent == static_cast<int>(t); });
-    if (!used)
-      findings.push_back({LintFinding::Severity::kWarning, spec.output.terms[t].where,
-                          "output term '" + spec.output.terms[t].name + "' is not used by any rule"});
-  }
+  for (size_t o = 0; o < spec.outputs.size(); ++o)
+    for (size_t t = 0; t < spec.outputs[o].terms.size(); ++t)
+      if (!output_used[o][t])
+        findings.push_back({LintFinding::Severity::kWarning, spec.outputs[o].terms[t].where,
+                            "output term '" + spec.outputs[o].terms[t].name + "'" +
+                                (spec.outputs.size() > 1 ? " of output '" + spec.outputs[o].name + "'" : "") +
+                                " is not used by any rule"});
 }
 
 }  // namespace
@@ -267,7 +306,7 @@ std::string LintFinding::str() const {
 std::vector<LintFinding> lint_spec(const Spec& spec) {
   std::vector<LintFinding> findings;
   lint_coverage(spec, findings);
-  lint_monotonicity(spec, findings);
+  for (size_t o = 0; o < spec.outputs.size(); ++o) lint_monotonicity(spec, static_cast<int>(o), findings);
   lint_unused(spec, findings);
   return findings;
 }

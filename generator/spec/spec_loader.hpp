@@ -10,6 +10,10 @@ namespace flcgen {
 
 Spec load_spec(const std::string& path);
 
+// Parses every formula (function terms) of a built model against its variables; a mistake is a
+// SpecError at the formula. Readers of other formats call it too.
+void compile_formulas(Spec& spec);
+
 // The semantic checks, on an already built model (the tuner re-checks decoded candidates).
 void validate_spec(const Spec& spec);
 

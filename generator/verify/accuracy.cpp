@@ -55,7 +55,7 @@ OpenLoopAccuracy open_loop_accuracy(const ResolvedModel& model, const Spec& spec
   const FixedKinematicsInfo& k = model.kinematics;
   const double output_lsb = q_resolution(model.output_format), wheel_lsb = q_resolution(k.wheel_format);
   ErrorAccumulator omega(output_lsb), omega_spec(output_lsb), left(wheel_lsb), right(wheel_lsb);
-  const double radius = spec.robot.wheel_radius_m, track = spec.robot.track_width_m;
+  const double radius = spec.robot->wheel_radius_m, track = spec.robot->track_width_m;
   const double limit = from_code(k.wheel_limit_code, k.wheel_format);
   const double sign = spec.omega_sign == OmegaSign::kCounterclockwisePositive ? 1.0 : -1.0;
 

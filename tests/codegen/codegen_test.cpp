@@ -352,7 +352,7 @@ TEST(FloatBaselineScope, NamesWhatItCannotWrite) {
             "term 'NB' of input 'heading_error' is a gaussian2 (the float baseline writes triangles, trapezoids and "
             "shoulders only)");
   Spec weighted_sum = load_spec(kPaperSpec);
-  weighted_sum.inference.defuzzifier = Defuzzifier::kWeightedSum;
+  weighted_sum.outputs[0].defuzzifier = Defuzzifier::kWeightedSum;
   EXPECT_EQ(float_baseline_unsupported(weighted_sum),
             "defuzzification weighted_sum (the float baseline writes the weighted average only)");
   EXPECT_THROW(emit_float_baseline(load_spec("specs/examples/sigmoid_linear_or.yaml"), "0"), std::invalid_argument);

@@ -57,14 +57,14 @@ TEST(ExportCommand, UnknownExtensionIsBadInputAndWritesNothing) {
 
 TEST(ExportCommand, WhatTheFormatCannotSayIsBadInputAndWritesNothing) {
   TempDir dir;
-  Spec spec = interop_test::mamdani_spec(Defuzzifier::kCentroid, Aggregation::kMax, /*endpoints=*/false);
+  Spec spec = interop_test::mamdani_spec(Defuzzifier::kCentroid, SNorm::kMaximum, /*endpoints=*/false);
   spec.source_path = "built";
   dir.write("mamdani.yaml", interop::spec_to_yaml(spec));
   const auto run = run_flcgen(dir, "export mamdani.yaml -o mamdani.fis");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("mamdani.yaml:"), std::string::npos) << run.err;
   EXPECT_NE(run.err.find(": output 'y': MATLAB and Octave sample a Mamdani output at 101 points, both ends included, "
-                         "and the spec samples 100 midpoints; expected inference resolution: 101 and sampling: endpoints"),
+                         "and the spec samples 100 midpoints; expected resolution: 101 and sampling: endpoints"),
             std::string::npos)
       << run.err;
   EXPECT_EQ(files_in(dir), std::vector<std::string>{"mamdani.yaml"});
@@ -77,7 +77,7 @@ TEST(ImportCommand, RolesMakeTheImportedSpecSimulatable) {
   const auto run =
       run_flcgen(dir, "import paper.fll -o paper.yaml --role heading_error=heading_error --role velocity=velocity");
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  EXPECT_EQ(run.out, "paper.fll: 2 inputs, 9 constant output terms, 45 rules -> paper.yaml\n");
+  EXPECT_EQ(run.out, "paper.fll: 2 inputs, 1 output, 45 rules (fuzzylite semantics) -> paper.yaml\n");
   const Spec imported = load_spec(dir.file("paper.yaml"));
   EXPECT_EQ(imported.input_with_role(InputRole::kHeadingError), 0);
   EXPECT_EQ(imported.input_with_role(InputRole::kVelocity), 1);
@@ -99,9 +99,9 @@ TEST(ImportCommand, FormatFromOptionAndMamdaniFcl) {
   const auto run = run_flcgen(dir, "import tipper.txt --from fcl -o tipper.yaml");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const Spec spec = load_spec(dir.file("tipper.yaml"));
-  EXPECT_EQ(spec.output.kind, OutputKind::kMamdani);
+  EXPECT_EQ(spec.outputs[0].kind, OutputKind::kMamdani);
   EXPECT_EQ(spec.rules.size(), 3u);
-  EXPECT_EQ(spec.rules[0].connective, Connective::kOr);
+  EXPECT_EQ(flat_antecedent(spec.rules[0], spec.inputs.size())->connective, FlatAntecedent::Connective::kOr);
   const auto no_format = run_flcgen(dir, "import tipper.txt -o again.yaml");
   EXPECT_EQ(no_format.exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir.file("again.yaml")));

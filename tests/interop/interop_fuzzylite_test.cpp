@@ -15,13 +15,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <random>
+#include <sstream>
 
 #include "fuzzy/engine.hpp"
 #include "interop_cases.hpp"
 #include "oracle/fuzzylite_bridge.hpp"
+#include "unit/test_files.hpp"
 
 namespace flcgen::interop_test {
 namespace {
@@ -47,7 +50,7 @@ std::unique_ptr<fl::Engine> fuzzylite_engine(const std::string& text, Format for
 std::vector<double> edges(const InputVariable& input) {
   std::vector<double> points = {input.min, input.max};
   for (const Term& term : input.terms)
-    for (int k = 0; k < term.point_count(); ++k) points.push_back(term.points[static_cast<size_t>(k)]);
+    for (double point : term.breakpoints()) points.push_back(point);
   std::sort(points.begin(), points.end());
   return points;
 }
@@ -55,21 +58,22 @@ std::vector<double> edges(const InputVariable& input) {
 double strength(const Spec& spec, const Rule& rule, const std::vector<double>& x) {
   bool first = true;
   double w = 0.0;
+  const FlatAntecedent flat = *flat_antecedent(rule, spec.inputs.size());  // the cases' rules are flat
   for (size_t i = 0; i < spec.inputs.size(); ++i) {
-    if (rule.antecedent[i] == Rule::kAnyTerm) continue;
-    const double mu = membership(spec.inputs[i].terms[static_cast<size_t>(rule.antecedent[i])], x[i]);
+    if (flat.terms[i] == Rule::kAnyTerm) continue;
+    const double mu = membership(spec.inputs[i].terms[static_cast<size_t>(flat.terms[i])], x[i]);
     if (first) w = mu;
-    else if (rule.connective == Connective::kAnd)
-      w = spec.inference.and_operator == AndOperator::kMin ? std::min(w, mu) : w * mu;
+    else if (flat.connective == FlatAntecedent::Connective::kAnd)
+      w = spec.blocks[0].conjunction == TNorm::kMinimum ? std::min(w, mu) : w * mu;
     else
-      w = spec.inference.or_operator == OrOperator::kMax ? std::max(w, mu) : w + mu - w * mu;
+      w = spec.blocks[0].disjunction == SNorm::kMaximum ? std::max(w, mu) : w + mu - w * mu;
     first = false;
   }
   return w;
 }
 
 bool takes_maximum(const Spec& spec) {
-  const Defuzzifier d = spec.inference.defuzzifier;
+  const Defuzzifier d = spec.outputs[0].defuzzifier;
   return d == Defuzzifier::kMeanOfMaximum || d == Defuzzifier::kSmallestOfMaximum || d == Defuzzifier::kLargestOfMaximum;
 }
 
@@ -119,7 +123,7 @@ Comparison compare(const Spec& spec, Format format, bool skip_tolerance_zones) {
   Comparison result;
   for (std::vector<double> x : points) {
     for (size_t i = 0; i < n; ++i) x[i] = std::clamp(x[i], spec.inputs[i].min, spec.inputs[i].max);
-    bool skip = ours.total_weight(x.data()) == 0.0;  // fuzzylite answers nan there, flcgen the default
+    bool skip = !ours.fires(x.data(), 0);  // fuzzylite answers nan there, flcgen the default
     // On an interior vertical edge an FCL point list has two degrees: fuzzylite takes the outer,
     // flcgen the top (at a range limit the export leaves the outer point out).
     if (format == Format::kFcl)
@@ -173,16 +177,16 @@ std::vector<ReadbackCase> readback_cases(Format format) {
   for (const std::string& path : yaml_specs()) {
     Spec spec = load_spec(source_path(path));
     // fuzzylite samples a Mamdani output at midpoints, which a .fis file cannot say.
-    if (format_can_sample(spec, format) && !(format == Format::kFis && spec.is_mamdani())) cases.push_back({path, spec});
+    if (format_can_sample(spec, format) && !(format == Format::kFis && is_mamdani(spec))) cases.push_back({path, spec});
   }
-  cases.push_back({"every_shape_constant", every_shape_spec(OutputKind::kConstant)});
-  cases.push_back({"every_shape_linear", every_shape_spec(OutputKind::kLinear)});
+  cases.push_back({"every_shape_constant", every_shape_spec(TestOutput::kConstant)});
+  cases.push_back({"every_shape_linear", every_shape_spec(TestOutput::kLinear)});
   // fuzzylite samples a Mamdani output at 100 midpoints, which a .fis file cannot say.
   if (format != Format::kFis)
     for (Defuzzifier d : {Defuzzifier::kCentroid, Defuzzifier::kBisector, Defuzzifier::kMeanOfMaximum,
                           Defuzzifier::kSmallestOfMaximum, Defuzzifier::kLargestOfMaximum})
-      for (Aggregation a : {Aggregation::kMax, Aggregation::kSum})
-        cases.push_back({std::string("mamdani_") + defuzzifier_name(d) + "_" + aggregation_name(a), mamdani_spec(d, a, false)});
+      for (SNorm a : {SNorm::kMaximum, SNorm::kUnboundedSum})
+        cases.push_back({std::string("mamdani_") + defuzzifier_name(d) + "_" + snorm_name(a), mamdani_spec(d, a, false)});
   return cases;
 }
 
@@ -229,6 +233,108 @@ TEST_P(InteropFuzzyliteReadsTheExport, PaperSpecAgreesAtDefaultTolerance) {
 std::string format_case_name(const ::testing::TestParamInfo<Format>& info) { return interop::format_name(info.param); }
 INSTANTIATE_TEST_SUITE_P(Formats, InteropFuzzyliteReadsTheExport, ::testing::Values(Format::kFis, Format::kFll, Format::kFcl),
                          format_case_name);
+
+}  // namespace
+}  // namespace flcgen::interop_test
+
+namespace flcgen::interop_test {
+namespace {
+
+// IEC 61131-7 FCL in fuzzylite's dialect, by plain text edits independent of flcgen's reader: no
+// (* *) comments (fuzzylite knows // and #), ACCU in each DEFUZZIFY block rather than in the rule
+// block, a value before DEFAULT's NC, and the rule keywords in lower case (fuzzylite's rule parser is
+// case-sensitive).
+std::string as_fuzzylite_fcl(std::string text) {
+  for (size_t open = text.find("(*"); open != std::string::npos; open = text.find("(*"))
+    text.erase(open, text.find("*)", open) + 2 - open);
+  std::istringstream in(text);
+  std::vector<std::string> lines;
+  std::string accu;
+  for (std::string line; std::getline(in, line);) {
+    const size_t start = line.find_first_not_of(" \t");
+    if (start != std::string::npos && line.compare(start, 4, "ACCU") == 0 && !lines.empty()) {
+      bool in_rule_block = false;
+      for (auto it = lines.rbegin(); it != lines.rend(); ++it) {
+        if (it->find("RULEBLOCK") != std::string::npos) in_rule_block = true;
+        if (it->find("DEFUZZIFY") != std::string::npos) break;
+      }
+      if (in_rule_block) {
+        accu = line;
+        continue;
+      }
+    }
+    if (start != std::string::npos && line.compare(start, 4, "RULE") == 0 && line.compare(start, 9, "RULEBLOCK") != 0)
+      for (const char* keyword : {"IF", "THEN", "AND", "OR", "IS", "NOT", "WITH"}) {
+        const std::string word = std::string(" ") + keyword + " ";
+        std::string lower = word;
+        for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        for (size_t at = line.find(word); at != std::string::npos; at = line.find(word)) line.replace(at, word.size(), lower);
+      }
+    // IEC's DEFAULT := NC alone; fuzzylite wants a value before the '| NC'.
+    if (const size_t nc = line.find("DEFAULT := NC"); nc != std::string::npos) line.replace(nc, 13, "DEFAULT := nan | NC");
+    lines.push_back(line);
+  }
+  std::string out;
+  for (const std::string& line : lines) {
+    if (!accu.empty() && line.find("END_DEFUZZIFY") != std::string::npos) out += accu + "\n";
+    out += line + "\n";
+  }
+  return out;
+}
+
+// The files the importers refused before flcgen took their constructs (tests/interop/data/accepted:
+// hedges, NOT, weights, parentheses, mixed connectives, two outputs, Discrete terms, heights,
+// NaN defaults, DEFAULT := NC, other norms and activation methods): each imports, and evaluates as
+// fuzzylite evaluates the same file (FLL and FCL at fuzzylite's tolerance; a .fis read as fuzzylite
+// reads it, MATLAB's semantics aside: a weighted average, fuzzylite's tolerance).
+TEST(AcceptedConstructs, EvaluateAsFuzzyliteReadsTheSameFile) {
+  const std::string folder = std::string(FLCGEN_SOURCE_DIR) + "/tests/interop/data/accepted";
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    const std::string path = entry.path().string();
+    SCOPED_TRACE(path);
+    Spec spec = interop::import_file(path);
+    const Format format = interop::format_of_path(path);
+    std::string text = test_support::read_text(path);
+    if (format == Format::kFcl) text = as_fuzzylite_fcl(text);
+    const std::unique_ptr<fl::Engine> theirs = fuzzylite_engine(text, format);
+    if (format == Format::kFis) {
+      spec.semantics = Semantics::kFuzzylite;
+      spec.tolerance = fl::fuzzylite::macheps();
+      for (size_t o = 0; o < spec.outputs.size(); ++o) spec.outputs[o].default_value = theirs->getOutputVariable(o)->getDefaultValue();
+    }
+    const Engine ours(spec);
+    EngineState state = ours.initial_state();
+    std::vector<double> y(spec.outputs.size());
+    long compared = 0;
+    const size_t n = spec.inputs.size();
+    std::vector<int> pick(n, 0);
+    constexpr int kPerInput = 41;
+    for (;;) {
+      std::vector<double> x;
+      for (size_t i = 0; i < n; ++i)
+        x.push_back(spec.inputs[i].min + (spec.inputs[i].max - spec.inputs[i].min) * pick[i] / (kPerInput - 1));
+      ours.evaluate(x.data(), y.data(), &state);
+      for (size_t i = 0; i < n; ++i) theirs->getInputVariable(i)->setValue(x[i]);
+      theirs->process();
+      for (size_t o = 0; o < y.size(); ++o) {
+        const double f = theirs->getOutputVariable(o)->getValue();
+        if (f != f || y[o] != y[o]) {
+          EXPECT_TRUE(f != f && y[o] != y[o]) << "output " << o << ": flcgen " << y[o] << ", fuzzylite " << f;
+        } else {
+          EXPECT_NEAR(y[o], f, 1e-9) << "output " << o << " at " << x[0];
+        }
+        ++compared;
+      }
+      size_t i = n;
+      while (i > 0 && ++pick[i - 1] == kPerInput) pick[--i] = 0;
+      if (i == 0) break;
+    }
+    EXPECT_GT(compared, 40);
+    ++files;
+  }
+  EXPECT_EQ(files, 23);
+}
 
 }  // namespace
 }  // namespace flcgen::interop_test

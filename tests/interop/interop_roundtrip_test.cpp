@@ -25,17 +25,20 @@ std::vector<RoundTripCase> cases_for(Format format) {
     Spec spec = load_spec(source_path(path));
     if (format_can_sample(spec, format)) cases.push_back({path, spec});
   }
-  cases.push_back({"every_shape_constant", every_shape_spec(OutputKind::kConstant)});
-  cases.push_back({"every_shape_linear", every_shape_spec(OutputKind::kLinear)});
+  cases.push_back({"every_shape_constant", every_shape_spec(TestOutput::kConstant)});
+  cases.push_back({"every_shape_linear", every_shape_spec(TestOutput::kLinear)});
   const bool endpoints = format == Format::kFis;
   for (Defuzzifier d : {Defuzzifier::kCentroid, Defuzzifier::kBisector, Defuzzifier::kMeanOfMaximum,
                         Defuzzifier::kSmallestOfMaximum, Defuzzifier::kLargestOfMaximum})
-    for (Aggregation a : {Aggregation::kMax, Aggregation::kSum})
-      cases.push_back({std::string("mamdani_") + defuzzifier_name(d) + "_" + aggregation_name(a), mamdani_spec(d, a, endpoints)});
-  Spec weighted_sum = every_shape_spec(OutputKind::kConstant);
-  weighted_sum.inference.defuzzifier = Defuzzifier::kWeightedSum;
-  weighted_sum.inference.and_operator = AndOperator::kProduct;
-  weighted_sum.inference.or_operator = OrOperator::kMax;
+    for (SNorm a : {SNorm::kMaximum, SNorm::kUnboundedSum}) {
+      // MATLAB's bisector and maxima are not fuzzylite's: FLL and FCL take fuzzylite's only.
+      if (!endpoints || d == Defuzzifier::kCentroid || format == Format::kFis)
+        cases.push_back({std::string("mamdani_") + defuzzifier_name(d) + "_" + snorm_name(a), mamdani_spec(d, a, endpoints)});
+    }
+  Spec weighted_sum = every_shape_spec(TestOutput::kConstant);
+  weighted_sum.outputs[0].defuzzifier = Defuzzifier::kWeightedSum;
+  weighted_sum.blocks[0].conjunction = TNorm::kProduct;
+  weighted_sum.blocks[0].disjunction = SNorm::kMaximum;
   cases.push_back({"weighted_sum_product_max", weighted_sum});
   return cases;
 }
@@ -77,20 +80,22 @@ TEST(InteropRoundTrip, HandWrittenFilesRoundTrip) {
   }
   const Spec fcl = interop::import_file(source_path("tests/interop/data/valid_tipper.fcl"));
   ASSERT_EQ(fcl.inputs.size(), 2u);
-  EXPECT_EQ(fcl.inputs[1].terms[0].shape, Shape::kLeftShoulder);  // (0, 1) (1, 1) (3, 0)
-  EXPECT_EQ(fcl.inputs[1].terms[0].points[0], 1.0);
-  EXPECT_EQ(fcl.inputs[0].terms[1].shape, Shape::kTrapezoid);
-  EXPECT_EQ(fcl.inference.defuzzifier, Defuzzifier::kCentroid);
-  EXPECT_EQ(fcl.inference.aggregation, Aggregation::kMax);
-  EXPECT_EQ(fcl.inference.resolution, 100);
+  EXPECT_EQ(fcl.inputs[1].terms[0].shape, Shape::kDiscrete);  // IEC points (0, 1) (1, 1) (3, 0)
+  EXPECT_EQ(fcl.inputs[1].terms[0].xy.size(), 3u);
+  EXPECT_EQ(fcl.outputs[0].defuzzifier, Defuzzifier::kCentroid);
+  EXPECT_EQ(fcl.outputs[0].aggregation, SNorm::kMaximum);
+  EXPECT_EQ(fcl.outputs[0].resolution, 100);
+  EXPECT_EQ(fcl.semantics, Semantics::kFuzzylite);
+  EXPECT_EQ(fcl.tolerance, 1e-6);
   const Spec fis = interop::import_file(source_path("tests/interop/data/valid_tipper.fis"));
   EXPECT_EQ(fis.inputs[1].terms[1].shape, Shape::kGaussian);
   EXPECT_EQ(fis.inputs[1].terms[1].points[0], 10.0);  // gaussmf [sigma mean]
   EXPECT_EQ(fis.inputs[1].terms[1].points[1], 1.5);
-  EXPECT_EQ(fis.output.default_value, 15.0);  // the middle of [0, 30]
+  EXPECT_EQ(fis.outputs[0].default_value, 15.0);  // the middle of [0, 30]
+  EXPECT_EQ(fis.semantics, Semantics::kMatlab);
   const Spec fll = interop::import_file(source_path("tests/interop/data/valid_tipper.fll"));
   EXPECT_EQ(fll.description, "a small tipper");
-  EXPECT_EQ(fll.rules[1].connective, Connective::kOr);
+  EXPECT_EQ(flat_antecedent(fll.rules[1], 2)->connective, FlatAntecedent::Connective::kOr);
   EXPECT_EQ(fll.inputs[1].terms[0].shape, Shape::kLeftShoulder);  // Ramp 3 0
 }
 

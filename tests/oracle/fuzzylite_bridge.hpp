@@ -23,8 +23,9 @@
 // A shoulder with a vertical edge (a == b) is a step, and fl::Ramp(a, a) is 0 everywhere, so those
 // two become trapezoids instead (see make_fuzzylite_term).
 //
-// Inputs are clamped to their declared range before fl::InputVariable::setValue, as flcgen::Engine
-// clamps them; fuzzylite itself would evaluate the terms outside the range.
+// An input that locks its range (flcgen's default) locks it in fuzzylite too (lock-range); the
+// rest of the model (hedges, weights, rule blocks, activation, several outputs, NaN defaults,
+// lock-previous) maps one to one.
 //
 // Where the two differ by design: fuzzylite compares with a tolerance, fl::fuzzylite::macheps()
 // (1e-6 by default; Op::isEq(a, b) is |a - b| < macheps). So within 1e-6 of a breakpoint it snaps
@@ -44,30 +45,36 @@
 
 namespace flcgen::oracle {
 
-// The fuzzylite term with the same membership function as `term` on [input_min, input_max].
-std::unique_ptr<fl::Term> make_fuzzylite_term(const Term& term, double input_min, double input_max);
+// The fuzzylite term with the same membership function as `term` on [input_min, input_max];
+// `engine` is what a Function term reads its variables from.
+std::unique_ptr<fl::Term> make_fuzzylite_term(const Term& term, double input_min, double input_max,
+                                              const fl::Engine* engine = nullptr);
 
 // "if heading_error is VBL and velocity is VS then omega is BR". Throws std::invalid_argument for
-// a rule that tests no input (fuzzylite has no "if true") or a name fuzzylite reads as a keyword.
+// a name fuzzylite reads as a keyword.
 std::string fuzzylite_rule_text(const Spec& spec, const Rule& rule);
 
-// A spec's controller as an fl::Engine, with flcgen::Engine's calling convention.
+// A spec's controller as an fl::Engine built through fuzzylite's API (not through flcgen's
+// writers), with flcgen::Engine's calling convention. Throws std::invalid_argument for what
+// fuzzylite cannot mean (MATLAB's Mamdani defuzzifiers and sampling, complemented conclusions).
 class FuzzyliteController {
  public:
   explicit FuzzyliteController(const Spec& spec);
 
   int input_count() const { return static_cast<int>(inputs_.size()); }
-  // inputs points at input_count() values, in the spec's input order. Not const: fl::Engine keeps
-  // the inputs, the fired terms and the output in its variables.
+  // inputs points at input_count() values, in the spec's input order; returns the first output.
+  // Not const: fl::Engine keeps the inputs, the fired terms and the outputs in its variables, and
+  // the previous outputs for lock-previous.
   double evaluate(const double* inputs);
+  // Every output, into outputs[0 .. outputs().size()).
+  void evaluate(const double* inputs, double* outputs);
 
   fl::Engine& engine() { return *engine_; }
 
  private:
   std::unique_ptr<fl::Engine> engine_;
   std::vector<fl::InputVariable*> inputs_;  // owned by engine_
-  std::vector<std::pair<double, double>> ranges_;
-  fl::OutputVariable* output_ = nullptr;  // owned by engine_
+  std::vector<fl::OutputVariable*> outputs_;  // owned by engine_
 };
 
 // fuzzylite's comparison tolerance (fl::fuzzylite::macheps, 1e-6 by default) for one scope:

@@ -6,8 +6,8 @@
 %       [--num-points N] FIS POINTS OUT [FIS POINTS OUT ...]
 %
 % POINTS: one point per line, the inputs in the .fis order, comma-separated, no header.
-% OUT: one evalfis output per line (the first output), printed with %.17g so a double survives the
-% round trip, NaN as NaN. When readfis or evalfis fails, OUT holds one line "error: MESSAGE" and
+% OUT: one line per point, every output of evalfis comma-separated, printed with %.17g so a double
+% survives the round trip, NaN as NaN. When readfis or evalfis fails, OUT holds one line "error: MESSAGE" and
 % the next job runs: Octave refuses a whole batch for one bad point (an input outside its range)
 % or one point where no Sugeno rule fires.
 % --num-points: evalfis's third argument, the samples of a Mamdani output range,
@@ -57,7 +57,8 @@ for job = 1 : numel (args) / 3
     endif
     outputs = evalfis (points, fis, num_points);
     fid = fopen (out_path, "w");
-    fprintf (fid, "%.17g\n", outputs(:, 1));
+    format = [repmat("%.17g,", 1, columns (outputs) - 1), "%.17g\n"];
+    fprintf (fid, format, outputs');
     fclose (fid);
   catch err
     write_error (out_path, err.message);

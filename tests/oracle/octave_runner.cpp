@@ -44,13 +44,22 @@ OctaveResult read_outputs(const fs::path& path, size_t expected, const std::stri
     if (line.rfind("error: ", 0) == 0) {
       result.error = line.substr(7);
       result.outputs.clear();
+      result.rows.clear();
       return result;
     }
     // strtod reads Octave's "NaN", "Inf" and "-Inf" as well as %.17g numbers.
-    char* end = nullptr;
-    const double value = std::strtod(line.c_str(), &end);
-    if (end == line.c_str()) throw std::runtime_error("unreadable output '" + line + "' in " + path.string());
-    result.outputs.push_back(value);
+    std::vector<double> row;
+    const char* at = line.c_str();
+    for (;;) {
+      char* end = nullptr;
+      const double value = std::strtod(at, &end);
+      if (end == at) throw std::runtime_error("unreadable output '" + line + "' in " + path.string());
+      row.push_back(value);
+      if (*end != ',') break;
+      at = end + 1;
+    }
+    result.outputs.push_back(row.front());
+    result.rows.push_back(row);
   }
   if (result.outputs.size() != expected)
     throw std::runtime_error(path.string() + ": " + std::to_string(result.outputs.size()) + " outputs for " +

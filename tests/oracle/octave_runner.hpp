@@ -21,7 +21,8 @@ struct OctaveJob {
 };
 
 struct OctaveResult {
-  std::vector<double> outputs;  // one per point; empty when error is set
+  std::vector<double> outputs;  // one per point (the first output); empty when error is set
+  std::vector<std::vector<double>> rows;  // every output, one row per point
   std::optional<std::string> error;  // readfis' or evalfis' message when it refused the job
 };
 

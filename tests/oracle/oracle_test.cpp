@@ -42,6 +42,7 @@
 #include "oracle/fuzzylite_bridge.hpp"
 #include "simulator/simulator.hpp"
 #include "spec/spec_loader.hpp"
+#include "unit/test_files.hpp"
 
 namespace flcgen {
 namespace {
@@ -74,51 +75,51 @@ const OracleCase kCases[] = {
     {"three_input_cross_track", "specs/examples/three_input_cross_track.yaml"},
     {"one_input_heading", "specs/examples/one_input_heading.yaml"},
     {"shoulders_weighted_sum", "specs/examples/shoulders_rule_list.yaml", false,
-     [](Spec& s) { s.inference.defuzzifier = Defuzzifier::kWeightedSum; }},
+     [](Spec& s) { s.outputs[0].defuzzifier = Defuzzifier::kWeightedSum; }},
     {"gaussian_heading", "specs/examples/gaussian_heading.yaml", true},
     {"gaussian_heading_weighted_sum", "specs/examples/gaussian_heading.yaml", true,
-     [](Spec& s) { s.inference.defuzzifier = Defuzzifier::kWeightedSum; }},
+     [](Spec& s) { s.outputs[0].defuzzifier = Defuzzifier::kWeightedSum; }},
     {"sigmoid_linear_or", "specs/examples/sigmoid_linear_or.yaml"},
     {"sigmoid_linear_or_max_product", "specs/examples/sigmoid_linear_or.yaml", false,
      [](Spec& s) {
-       s.inference.or_operator = OrOperator::kMax;
-       s.inference.and_operator = AndOperator::kProduct;
-       s.inference.defuzzifier = Defuzzifier::kWeightedSum;
+       s.blocks[0].disjunction = SNorm::kMaximum;
+       s.blocks[0].conjunction = TNorm::kProduct;
+       s.outputs[0].defuzzifier = Defuzzifier::kWeightedSum;
      }},
     {"mamdani_heading", "specs/examples/mamdani_heading.yaml"},
     {"mamdani_heading_min_max", "specs/examples/mamdani_heading.yaml", false,
      [](Spec& s) {
-       s.inference.implication = Implication::kMin;
-       s.inference.aggregation = Aggregation::kMax;
+       s.blocks[0].implication = TNorm::kMinimum;
+       s.outputs[0].aggregation = SNorm::kMaximum;
      }},
     {"mamdani_heading_bisector", "specs/examples/mamdani_heading.yaml", false,
-     [](Spec& s) { s.inference.defuzzifier = Defuzzifier::kBisector; }},
+     [](Spec& s) { s.outputs[0].defuzzifier = Defuzzifier::kBisector; }},
     {"mamdani_heading_mean_of_maximum", "specs/examples/mamdani_heading.yaml", false,
-     [](Spec& s) { s.inference.defuzzifier = Defuzzifier::kMeanOfMaximum; }},
+     [](Spec& s) { s.outputs[0].defuzzifier = Defuzzifier::kMeanOfMaximum; }},
     {"mamdani_heading_smallest_of_maximum", "specs/examples/mamdani_heading.yaml", false,
-     [](Spec& s) { s.inference.defuzzifier = Defuzzifier::kSmallestOfMaximum; }},
+     [](Spec& s) { s.outputs[0].defuzzifier = Defuzzifier::kSmallestOfMaximum; }},
     {"mamdani_heading_largest_of_maximum", "specs/examples/mamdani_heading.yaml", false,
-     [](Spec& s) { s.inference.defuzzifier = Defuzzifier::kLargestOfMaximum; }},
+     [](Spec& s) { s.outputs[0].defuzzifier = Defuzzifier::kLargestOfMaximum; }},
     {"mamdani_smooth", "specs/examples/mamdani_smooth.yaml"},
     {"mamdani_smooth_centroid_min_max", "specs/examples/mamdani_smooth.yaml", false,
      [](Spec& s) {
-       s.inference.defuzzifier = Defuzzifier::kCentroid;
-       s.inference.implication = Implication::kMin;
-       s.inference.aggregation = Aggregation::kMax;
-       s.inference.or_operator = OrOperator::kProbabilistic;
-       s.inference.resolution = 157;
+       s.outputs[0].defuzzifier = Defuzzifier::kCentroid;
+       s.blocks[0].implication = TNorm::kMinimum;
+       s.outputs[0].aggregation = SNorm::kMaximum;
+       s.blocks[0].disjunction = SNorm::kProbabilisticSum;
+       s.outputs[0].resolution = 157;
      }},
     {"mamdani_smooth_mean_of_maximum", "specs/examples/mamdani_smooth.yaml", false,
      [](Spec& s) {
-       s.inference.defuzzifier = Defuzzifier::kMeanOfMaximum;
-       s.inference.aggregation = Aggregation::kMax;
+       s.outputs[0].defuzzifier = Defuzzifier::kMeanOfMaximum;
+       s.outputs[0].aggregation = SNorm::kMaximum;
      }},
     {"mamdani_smooth_smallest_of_maximum", "specs/examples/mamdani_smooth.yaml", true,
-     [](Spec& s) { s.inference.defuzzifier = Defuzzifier::kSmallestOfMaximum; }},
+     [](Spec& s) { s.outputs[0].defuzzifier = Defuzzifier::kSmallestOfMaximum; }},
     {"mamdani_smooth_largest_of_maximum", "specs/examples/mamdani_smooth.yaml", true,
      [](Spec& s) {
-       s.inference.defuzzifier = Defuzzifier::kLargestOfMaximum;
-       s.inference.implication = Implication::kMin;
+       s.outputs[0].defuzzifier = Defuzzifier::kLargestOfMaximum;
+       s.blocks[0].implication = TNorm::kMinimum;
      }},
 };
 
@@ -171,20 +172,27 @@ double clamped(const InputVariable& input, double x) { return std::clamp(x, inpu
 std::vector<double> firing_strengths(const Spec& spec, const double* x) {
   std::vector<double> strengths;
   for (const Rule& rule : spec.rules) {
-    const bool conjunction = rule.connective == Connective::kAnd;
+    const FlatAntecedent flat = *flat_antecedent(rule, spec.inputs.size());  // the examples' rules are flat
+    const bool conjunction = flat.connective == FlatAntecedent::Connective::kAnd;
     double w = conjunction ? 1.0 : 0.0;
     for (size_t i = 0; i < spec.inputs.size(); ++i) {
-      if (rule.antecedent[i] == Rule::kAnyTerm) continue;
+      if (flat.terms[i] == Rule::kAnyTerm) continue;
       const InputVariable& input = spec.inputs[i];
-      const double mu = membership(input.terms[static_cast<size_t>(rule.antecedent[i])], clamped(input, x[i]));
+      const double mu = membership(input.terms[static_cast<size_t>(flat.terms[i])], clamped(input, x[i]));
       if (conjunction)
-        w = spec.inference.and_operator == AndOperator::kProduct ? w * mu : std::min(w, mu);
+        w = spec.blocks[0].conjunction == TNorm::kProduct ? w * mu : std::min(w, mu);
       else
-        w = spec.inference.or_operator == OrOperator::kMax ? std::max(w, mu) : w + mu - w * mu;
+        w = spec.blocks[0].disjunction == SNorm::kMaximum ? std::max(w, mu) : w + mu - w * mu;
     }
     strengths.push_back(w);
   }
   return strengths;
+}
+
+bool any_rule_fires(const Spec& spec, const double* x) {
+  for (double w : firing_strengths(spec, x))
+    if (w > 0.0) return true;
+  return false;
 }
 
 bool near_breakpoint(const Spec& spec, const std::vector<std::vector<double>>& edges, const double* x) {
@@ -241,10 +249,13 @@ class OracleComparer {
         ++result.weak_rule;
         continue;
       }
-      if (spec_.is_mamdani() && engine_.total_weight(x) > 0.0) {
+      if (spec_.outputs[0].kind == OutputKind::kMamdani && any_rule_fires(spec_, x)) {
         const std::vector<double> aggregate = engine_.aggregate(x);
         if (std::all_of(aggregate.begin(), aggregate.end(), [](double a) { return a == 0.0; })) {
-          ++result.empty_aggregate;  // flcgen gives the default, fuzzylite NaN (docs/spec.md)
+          // Both defuzzify the empty aggregate as fuzzylite does (NaN for centroid and bisector).
+          ++result.empty_aggregate;
+          const double ours = engine_.evaluate(x), theirs = fuzzylite_.evaluate(x);
+          EXPECT_TRUE(ours == theirs || (ours != ours && theirs != theirs)) << ours << " vs " << theirs;
           continue;
         }
       }
@@ -324,9 +335,10 @@ std::vector<double> grid_points(const Spec& spec, const std::vector<std::vector<
 // How far apart the outputs must be for the points to span the surface: the spread of the
 // constants; for linear and Mamdani outputs a quarter of the output's range.
 double constant_spread(const Spec& spec) {
-  if (spec.output.kind != OutputKind::kConstant) return 0.5 * (spec.output.max - spec.output.min);
-  double lo = spec.output.terms.front().value, hi = lo;
-  for (const OutputTerm& term : spec.output.terms) {
+  const OutputVariable& output = spec.outputs[0];
+  if (!output.is_constant_sugeno()) return 0.5 * (output.max - output.min);
+  double lo = output.terms.front().value, hi = lo;
+  for (const OutputTerm& term : output.terms) {
     lo = std::min(lo, term.value);
     hi = std::max(hi, term.value);
   }
@@ -519,20 +531,138 @@ TEST(FuzzyliteBridge, BothUseTheDefaultWhereNoRuleFires) {
   const int zero = spec.inputs[0].term_index("ZE");
   ASSERT_GE(zero, 0);
   spec.rules.erase(std::remove_if(spec.rules.begin(), spec.rules.end(),
-                                  [&](const Rule& rule) { return rule.antecedent[0] == zero; }),
+                                  [&](const Rule& rule) { return flat_antecedent(rule, 2)->terms[0] == zero; }),
                    spec.rules.end());
-  spec.output.default_value = 0.75;
+  spec.outputs[0].default_value = 0.75;
   validate_spec(spec);
   const Engine engine(spec);
   oracle::FuzzyliteController fuzzylite(spec);
   const double gap[2] = {0.0, 0.5};  // only ZE is active at a heading error of 0
-  EXPECT_EQ(engine.total_weight(gap), 0.0);
+  EXPECT_FALSE(engine.fires(gap, 0));
   EXPECT_EQ(engine.evaluate(gap), 0.75);
   EXPECT_EQ(fuzzylite.evaluate(gap), 0.75);
   const double covered[2] = {-0.15, 0.5};  // NS still fires here
-  EXPECT_GT(engine.total_weight(covered), 0.0);
+  EXPECT_TRUE(engine.fires(covered, 0));
   EXPECT_NEAR(engine.evaluate(covered), fuzzylite.evaluate(covered), kTolerance);
   EXPECT_NE(engine.evaluate(covered), 0.75);
+}
+
+// Every operator fuzzylite has, against fuzzylite built through its API (oracle/fuzzylite_bridge):
+// each T-norm as AND and implication, each S-norm as OR and aggregation, each hedge in an
+// antecedent and a conclusion, each activation method, rule weights, several outputs (one Sugeno,
+// one Mamdani, one Tsukamoto), a chained rule and lock_previous, at fuzzylite's own tolerance
+// (1e-6, the spec's tolerance too) on a grid evaluated in order.
+const char* const kOperatorsSpec = R"(flcgen: 1
+name: operators
+tolerance: 0.000001
+inputs:
+  - name: a
+    range: [0, 1]
+    terms:
+      - {name: LO, shape: triangle, points: [0, 0, 0.6]}
+      - {name: MID, shape: gaussian, mean: 0.5, sigma: 0.2}
+      - {name: HI, shape: discrete, xy: [[0.3, 0], [0.8, 1], [1, 0.7]]}
+  - name: b
+    range: [-1, 1]
+    terms:
+      - {name: NEG, shape: z_shape, start: -1, end: 0.2}
+      - {name: POS, shape: concave, inflection: 0.9, end: 0.2}
+      - {name: ANY, shape: cosine, center: 0, width: 1.6}
+outputs:
+  - name: y
+    type: sugeno
+    range: [-2, 2]
+    default: 0
+    terms:
+      - {name: DOWN, constant: -1}
+      - {name: TILT, coefficients: {a: 1.5, b: -0.5}, constant: 0.25}
+      - {name: CURVE, formula: "a * a - b"}
+  - name: z
+    type: mamdani
+    range: [0, 1]
+    default: nan
+    lock_previous: true
+    resolution: 60
+    terms:
+      - {name: SMALL, shape: triangle, points: [0, 0.2, 0.5], height: 0.8}
+      - {name: LARGE, shape: bell, center: 0.75, width: 0.2, slope: 2}
+  - name: t
+    type: tsukamoto
+    range: [0, 1]
+    default: 0.5
+    terms:
+      - {name: RISE, shape: right_shoulder, points: [0.1, 0.9]}
+      - {name: SIG, shape: sigmoid, inflection: 0.5, slope: -12}
+      - {name: S, shape: s_shape, start: 0.2, end: 0.8}
+inference:
+  and: AND_NORM
+  or: OR_NORM
+  implication: IMPLICATION
+  aggregation: AGGREGATION
+  activation: ACTIVATION
+rules:
+  list:
+    - {if: {a: LO, b: very NEG}, then: {y: DOWN, z: SMALL, t: SIG}}
+    - {if_any: {a: somewhat MID, b: POS}, then: {y: TILT, z: extremely LARGE, t: RISE}, weight: 0.7}
+    - {when: "(a is HI or b is not ANY) and a is seldom MID", then: {y: CURVE, t: S}}
+    - {if: {a: HI}, then: {z: LARGE, t: RISE}, weight: 0.4}
+    - {if: {z: LARGE}, then: {y: not DOWN}}
+    - {if: {b: any}, then: {t: SIG}, weight: 0.05}
+)";
+
+TEST(FuzzyliteBridge, EveryNormHedgeAndActivationAgrees) {
+  struct Variant {
+    const char *and_norm, *or_norm, *implication, *aggregation, *activation;
+  };
+  // Each norm appears in each role at least once; the activations run with a few operators.
+  const Variant variants[] = {
+      {"min", "max", "min", "max", "general"},
+      {"product", "probabilistic", "product", "sum", "general"},
+      {"bounded_difference", "bounded_sum", "bounded_difference", "bounded_sum", "general"},
+      {"drastic_product", "drastic_sum", "drastic_product", "drastic_sum", "general"},
+      {"einstein_product", "einstein_sum", "einstein_product", "einstein_sum", "general"},
+      {"hamacher_product", "hamacher_sum", "hamacher_product", "hamacher_sum", "general"},
+      {"nilpotent_minimum", "nilpotent_maximum", "nilpotent_minimum", "nilpotent_maximum", "general"},
+      {"min", "normalized_sum", "min", "normalized_sum", "general"},
+      {"product", "max", "min", "max", "proportional"},
+      {"min", "max", "product", "max", "{method: first, rules: 2, threshold: 0.1}"},
+      {"min", "max", "product", "max", "{method: last, rules: 3, threshold: 0.05}"},
+      {"min", "probabilistic", "min", "max", "{method: highest, rules: 2}"},
+      {"product", "max", "min", "sum", "{method: lowest, rules: 3}"},
+      {"min", "max", "min", "max", "{method: threshold, comparison: '>=', value: 0.3}"},
+      {"min", "max", "min", "max", "{method: threshold, comparison: '<', value: 0.6}"},
+  };
+  const test_support::TempDir dir;
+  int compared = 0;
+  for (const Variant& v : variants) {
+    std::string text = kOperatorsSpec;
+    for (const auto& [key, value] : {std::pair{"AND_NORM", v.and_norm}, {"OR_NORM", v.or_norm},
+                                     {"IMPLICATION", v.implication}, {"AGGREGATION", v.aggregation},
+                                     {"ACTIVATION", v.activation}})
+      text = test_support::replace_once(text, key, value);
+    SCOPED_TRACE(std::string(v.and_norm) + " / " + v.or_norm + " / " + v.implication + " / " + v.aggregation + " / " +
+                 v.activation);
+    const Spec spec = load_spec(dir.write("operators.yaml", text));
+    const Engine ours(spec);
+    oracle::FuzzyliteController theirs(spec);
+    EngineState state = ours.initial_state();
+    std::vector<double> mine(3), fl(3);
+    for (int i = 0; i <= 24; ++i)
+      for (int j = 0; j <= 24; ++j) {
+        const double x[2] = {i / 24.0, -1.0 + j / 12.0};
+        ours.evaluate(x, mine.data(), &state);
+        theirs.evaluate(x, fl.data());
+        for (size_t o = 0; o < 3; ++o) {
+          if (mine[o] != mine[o] || fl[o] != fl[o]) {
+            EXPECT_TRUE(mine[o] != mine[o] && fl[o] != fl[o]) << spec.outputs[o].name << " at " << x[0] << ", " << x[1];
+            continue;
+          }
+          EXPECT_NEAR(mine[o], fl[o], kTolerance) << spec.outputs[o].name << " at " << x[0] << ", " << x[1];
+          ++compared;
+        }
+      }
+  }
+  EXPECT_GT(compared, 25000);
 }
 
 // The simulator's shortcut for the heading-error wrap, against its oracle std::remainder: the

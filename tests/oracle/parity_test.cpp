@@ -2,24 +2,24 @@
 // (MATLAB .fis files of our own covering every membership shape, both inference types and every
 // defuzzifier) and on the paper's spec:
 //
-//   flcgen::interop::import_file -> flcgen::Engine, on kPoints seeded points away from breakpoints,
-//   against fuzzylite 6 reading the .fis itself and the .fis, .fll and .fcl that
-//   flcgen::interop::export_text writes; and against Octave's fuzzy-logic-toolkit (evalfis) on the
-//   .fis itself and on flcgen's exported .fis, on fewer points (Octave costs 2-30 ms a point; all of
-//   this test's Octave runs take about a minute on two cores).
+//   flcgen::interop::import_file -> flcgen::Engine (a .fis keeps MATLAB's semantics), on kPoints
+//   seeded points away from breakpoints, against fuzzylite 6 reading the .fis itself and the
+//   .fis, .fll and .fcl that flcgen::interop::export_text writes; and against Octave's
+//   fuzzy-logic-toolkit (evalfis) on the .fis itself and on flcgen's exported .fis, on fewer points
+//   (Octave costs 2-30 ms a point; all of this test's Octave runs take about a minute on two cores).
 //
 // Bounds (docs/interop.md#parity-with-fuzzylite-and-octave):
-//   - fuzzylite, every controller: 1e-9, flcgen sampling a Mamdani output as fuzzylite does
-//     (`sampling: midpoint` at the defuzzifier's resolution) and fuzzylite's tolerance set to 0.
+//   - fuzzylite, every controller: 1e-9, against flcgen reading the controller as fuzzylite does
+//     (fuzzylite's semantics: midpoint sampling at fuzzylite's resolution, fuzzylite's
+//     defuzzifiers) and fuzzylite's tolerance set to 0.
 //   - Octave, Sugeno: 1e-9.
-//   - Octave, Mamdani, flcgen at `sampling: endpoints`, `resolution: 101` (Octave's
-//     linspace(min, max, 101)): Octave's defuzz.m applied to flcgen's own aggregated set must give
-//     Octave's answer to 1e-9 (the inference is the same); flcgen's answer differs from it by the
-//     defuzzifier rule only: centroid by the trapezoid weights Octave gives the two end samples
-//     (exact formula below), bisector by at most 2 samples (Octave's bisector also answers a
-//     sample index, not an x), mean of maximum only where the maximum is reached on two separate
-//     runs of samples (fuzzylite takes the middle of the first, Octave the mean of all),
-//     smallest and largest of maximum not at all.
+//   - Octave, Mamdani, flcgen with MATLAB's semantics (linspace(min, max, 101)): Octave's defuzz.m
+//     applied to flcgen's own aggregated set must give Octave's answer to 1e-9 (the inference is
+//     the same); flcgen's answer differs from it by the defuzzifier rule only: centroid by the
+//     trapezoid weights Octave gives the two end samples (exact formula below), bisector by at most
+//     2 samples (Octave's bisector also answers a sample index, not an x), smallest and largest of
+//     maximum where the maximal samples have both signs (MATLAB takes them by magnitude, Octave by
+//     value), mean of maximum not at all (both average every maximal sample).
 // Each controller prints its rows of the parity table; run every case in one process to get the
 // whole table in Markdown (scripts/parity_table.sh).
 #include <gtest/gtest.h>
@@ -113,7 +113,7 @@ std::vector<double> breakpoints(const InputVariable& input) {
   for (const Term& term : input.terms) {
     const auto& p = term.points;
     if (term.piecewise_linear()) {
-      for (int k = 0; k < term.point_count(); ++k) points.push_back(p[static_cast<size_t>(k)]);
+      for (double point : term.breakpoints()) points.push_back(point);
     } else if (term.shape == Shape::kZShape || term.shape == Shape::kSShape) {
       points.insert(points.end(), {p[0], 0.5 * (p[0] + p[1]), p[1]});
     } else if (term.shape == Shape::kPiShape) {
@@ -143,7 +143,7 @@ std::vector<std::vector<double>> parity_points(const Spec& spec, const Engine& e
       x.push_back(uniform(input.min, input.max));
       for (double k : knots[i]) near = near || std::fabs(x.back() - k) < kBreakpointMargin * (input.max - input.min);
     }
-    if (!near && engine.total_weight(x.data()) > 0.0) points.push_back(x);
+    if (!near && engine.fires(x.data(), 0)) points.push_back(x);
   }
   return points;
 }
@@ -161,8 +161,8 @@ class FuzzyliteFile {
     }
     std::string status;
     if (!engine_->isReady(&status)) throw std::runtime_error("fuzzylite: engine not ready: " + status);
-    for (const InputVariable& input : spec.inputs) inputs_.push_back(engine_->getInputVariable(input.name));
-    output_ = engine_->getOutputVariable(spec.output.name);
+    for (size_t i = 0; i < spec.inputs.size(); ++i) inputs_.push_back(engine_->getInputVariable(i));
+    output_ = engine_->getOutputVariable(0);
   }
   // fuzzylite's resolution for an integral defuzzifier (Mamdani), else 0.
   int resolution() const {
@@ -234,8 +234,19 @@ double octave_defuzz(Defuzzifier method, const std::vector<double>& x, const std
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-// How far flcgen's defuzzifier (fuzzylite's algorithm on the same samples) may be from Octave's
-// on the aggregated set y, apart from rounding.
+// MATLAB's smallest or largest of maximum: the maximal sample of least or greatest magnitude.
+double matlab_extreme_of_maximum(bool smallest, const std::vector<double>& x, const std::vector<double>& y) {
+  const double y_max = *std::max_element(y.begin(), y.end());
+  double best = std::numeric_limits<double>::quiet_NaN();
+  for (size_t i = 0; i < x.size(); ++i) {
+    if (y[i] != y_max) continue;
+    if (best != best || (smallest ? std::fabs(x[i]) < std::fabs(best) : std::fabs(x[i]) > std::fabs(best))) best = x[i];
+  }
+  return best;
+}
+
+// How far flcgen's defuzzifier (MATLAB's rule on the same samples) may be from Octave's on the
+// aggregated set y, apart from rounding.
 double rule_bound(Defuzzifier method, const std::vector<double>& x, const std::vector<double>& y) {
   const size_t n = x.size();
   switch (method) {
@@ -253,18 +264,11 @@ double rule_bound(Defuzzifier method, const std::vector<double>& x, const std::v
       return std::fabs(y.front() * (x.front() - c) + y.back() * (x.back() - c)) / (2 * (area - e));
     }
     case Defuzzifier::kBisector: return 2 * (x.back() - x.front()) / static_cast<double>(n - 1);
-    case Defuzzifier::kMeanOfMaximum: {
-      // Two runs of samples at the maximum or more: the middle of the first against the mean of all.
-      const double y_max = *std::max_element(y.begin(), y.end());
-      int runs = 0;
-      for (size_t i = 0; i < n; ++i) runs += y[i] == y_max && (i == 0 || y[i - 1] != y_max);
-      if (runs <= 1) return 0.0;
-      size_t first = 0;
-      while (y[first] != y_max) ++first;
-      size_t last = first;
-      while (last + 1 < n && y[last + 1] == y_max) ++last;
-      return std::fabs((x[first] + x[last]) / 2 - octave_defuzz(method, x, y));
-    }
+    case Defuzzifier::kSmallestOfMaximum:
+    case Defuzzifier::kLargestOfMaximum:
+      // By magnitude (MATLAB) against by value (Octave): the same unless the maxima straddle 0.
+      return std::fabs(matlab_extreme_of_maximum(method == Defuzzifier::kSmallestOfMaximum, x, y) -
+                       octave_defuzz(method, x, y));
     default: return 0.0;
   }
 }
@@ -332,14 +336,30 @@ TEST_P(Parity, AgreesWithFuzzyliteAndOctave) {
   const bool is_fis = fs::path(path).extension() == ".fis";
   const Spec spec = is_fis ? interop::import_file(path) : load_spec(path);
   const ScopedMachEps exact(0.0);
+  const bool mamdani = spec.outputs[0].kind == OutputKind::kMamdani;
 
-  Spec endpoints = spec;  // Octave's sampling of a Mamdani output
-  if (spec.is_mamdani()) {
-    endpoints.inference.sampling = Inference::Sampling::kEndpoints;
-    endpoints.inference.resolution = kOctaveSamples;
+  // MATLAB's reading (and Octave's sampling) of a Mamdani output; a .fis import has it already.
+  Spec matlab = spec;
+  if (mamdani) {
+    matlab.semantics = Semantics::kMatlab;
+    matlab.tolerance = 0.0;
+    matlab.outputs[0].sampling = Sampling::kEndpoints;
+    matlab.outputs[0].resolution = kOctaveSamples;
   }
-  const Engine octave_engine(endpoints);
+  const Engine octave_engine(matlab);
   const std::vector<std::vector<double>> points = parity_points(spec, octave_engine);
+
+  // fuzzylite's reading of the same controller, at a resolution: its midpoints and defuzzifiers.
+  const auto fuzzylite_view = [&](int resolution) {
+    Spec view = spec;
+    view.semantics = Semantics::kFuzzylite;
+    view.tolerance = 0.0;
+    if (mamdani) {
+      view.outputs[0].sampling = Sampling::kMidpoint;
+      view.outputs[0].resolution = resolution;
+    }
+    return view;
+  };
 
   // The files fuzzylite and Octave read: the .fis itself, and what flcgen writes.
   struct Source {
@@ -349,16 +369,12 @@ TEST_P(Parity, AgreesWithFuzzyliteAndOctave) {
   };
   // A .fis says nothing of the sampling (MATLAB and Octave: 101 points, both ends), an .fll and
   // an .fcl nothing of it either (fuzzylite: midpoints; FCL: its default 100), so flcgen exports
-  // each from the spec sampled as that format's readers sample.
-  Spec fuzzylite_sampled = spec;
-  if (spec.is_mamdani()) {
-    fuzzylite_sampled.inference.sampling = Inference::Sampling::kMidpoint;
-    fuzzylite_sampled.inference.resolution = 100;
-  }
+  // each from the spec read as that format's readers read it.
+  const Spec fuzzylite_sampled = fuzzylite_view(100);
   std::vector<Source> sources;
   std::vector<Row> rows;
   if (is_fis) sources.push_back({Format::kFis, false, read_text(path)});
-  for (const auto& [format, sampled] : {std::pair<Format, const Spec*>{Format::kFis, &endpoints},
+  for (const auto& [format, sampled] : {std::pair<Format, const Spec*>{Format::kFis, &matlab},
                                         {Format::kFll, &fuzzylite_sampled}, {Format::kFcl, &fuzzylite_sampled}}) {
     try {
       sources.push_back({format, true, interop::export_text(*sampled, format)});
@@ -378,13 +394,10 @@ TEST_P(Parity, AgreesWithFuzzyliteAndOctave) {
     row.controller = parity_case.name;
     row.format = format_label(source.format, source.exported);
     FuzzyliteFile fuzzylite(source.text, source.format, spec);
-    Spec midpoint = spec;  // fuzzylite's sampling of a Mamdani output, at its resolution
-    if (spec.is_mamdani()) {
-      midpoint.inference.sampling = Inference::Sampling::kMidpoint;
-      midpoint.inference.resolution = fuzzylite.resolution();
-      ASSERT_GT(midpoint.inference.resolution, 1) << row.format;
+    if (mamdani) {
+      ASSERT_GT(fuzzylite.resolution(), 1) << row.format;
     }
-    const Engine engine(midpoint);
+    const Engine engine(fuzzylite_view(fuzzylite.resolution()));
     double worst = 0.0;
     for (const std::vector<double>& x : points) {
       const double ours = engine.evaluate(x.data()), theirs = fuzzylite.evaluate(x);
@@ -392,8 +405,7 @@ TEST_P(Parity, AgreesWithFuzzyliteAndOctave) {
     }
     row.fuzzylite_points = static_cast<long>(points.size());
     row.fuzzylite_diff = worst;
-    if (spec.is_mamdani())
-      row.note = "fuzzylite at " + std::to_string(midpoint.inference.resolution) + " midpoints";
+    if (mamdani) row.note = "fuzzylite's reading, at " + std::to_string(fuzzylite.resolution()) + " midpoints";
     EXPECT_LE(worst, kTolerance) << parity_case.name << ", " << row.format << ": flcgen against fuzzylite";
     rows.push_back(row);
   }
@@ -420,7 +432,7 @@ TEST_P(Parity, AgreesWithFuzzyliteAndOctave) {
     job_row.push_back(s);
   }
   const oracle::OctaveRun run = oracle::run_octave_evalfis(jobs, kOctaveSamples);
-  const Defuzzifier method = spec.inference.defuzzifier;
+  const Defuzzifier method = spec.outputs[0].defuzzifier;
   for (size_t j = 0; j < jobs.size(); ++j) {
     Row& row = rows[job_row[j]];
     const oracle::OctaveResult& result = run.results[j];
@@ -434,7 +446,7 @@ TEST_P(Parity, AgreesWithFuzzyliteAndOctave) {
       const double* x = jobs[j].points[i].data();
       const double octave = result.outputs[i];
       const double ours = octave_engine.evaluate(x);
-      if (!spec.is_mamdani()) {
+      if (!mamdani) {
         raise(worst, std::fabs(ours - octave));
         continue;
       }
@@ -442,7 +454,7 @@ TEST_P(Parity, AgreesWithFuzzyliteAndOctave) {
       const std::vector<double> aggregate = octave_engine.aggregate(x);
       // The inference: Octave's defuzzifier on flcgen's aggregated set gives Octave's answer.
       raise(worst_rule, std::fabs(octave_defuzz(method, samples, aggregate) - octave));
-      // The defuzzifier: flcgen's answer against Octave's, within the rule's documented bound.
+      // The defuzzifier: flcgen's answer (MATLAB's rule) against Octave's, within the rule's bound.
       if (method == Defuzzifier::kBisector && !(octave >= 1 && octave <= static_cast<double>(samples.size()))) {
         ADD_FAILURE() << parity_case.name << ", point " << i << ": Octave's bisector answered " << octave
                       << ", not a sample index";
@@ -458,8 +470,8 @@ TEST_P(Parity, AgreesWithFuzzyliteAndOctave) {
     }
     row.octave_points = static_cast<long>(jobs[j].points.size());
     row.octave_diff = worst;
-    row.octave_bound = spec.is_mamdani() ? worst_bound + kTolerance : kTolerance;
-    if (spec.is_mamdani()) {
+    row.octave_bound = mamdani ? worst_bound + kTolerance : kTolerance;
+    if (mamdani) {
       row.note += "; Octave's defuzz.m on flcgen's aggregate: " + scientific(worst_rule);
       if (method == Defuzzifier::kBisector) row.note += "; Octave's bisector index mapped to its sample";
       EXPECT_LE(worst_rule, kTolerance) << parity_case.name << ", " << row.format
@@ -477,12 +489,10 @@ TEST_P(Parity, AgreesWithFuzzyliteAndOctave) {
 // both inference types and every operator, defuzzifier and input count the issue names.
 TEST(ParityControllers, CoverEveryShapeAndMethod) {
   std::set<Shape> shapes;
-  std::set<OutputKind> kinds;
+  std::set<std::string> kinds;
   std::set<Defuzzifier> defuzzifiers;
-  std::set<AndOperator> ands;
-  std::set<OrOperator> ors;
-  std::set<Implication> implications;
-  std::set<Aggregation> aggregations;
+  std::set<TNorm> ands, implications;
+  std::set<SNorm> ors, aggregations;
   std::set<size_t> input_counts;
   bool or_rule = false, partial_rule = false;
   int controllers = 0;
@@ -490,24 +500,27 @@ TEST(ParityControllers, CoverEveryShapeAndMethod) {
     if (fs::path(parity_case.path).extension() != ".fis") continue;
     const Spec spec = interop::import_file(source_path(parity_case.path));
     ++controllers;
+    const OutputVariable& output = spec.outputs[0];
+    const bool mamdani = output.kind == OutputKind::kMamdani;
     for (const InputVariable& input : spec.inputs)
       for (const Term& term : input.terms) shapes.insert(term.shape);
-    if (spec.is_mamdani())
-      for (const OutputTerm& term : spec.output.terms) shapes.insert(term.set.shape);
-    kinds.insert(spec.output.kind);
-    defuzzifiers.insert(spec.inference.defuzzifier);
+    if (mamdani)
+      for (const OutputTerm& term : output.terms) shapes.insert(term.set.shape);
+    kinds.insert(mamdani ? "mamdani" : output.is_constant_sugeno() ? "constant" : "linear");
+    defuzzifiers.insert(output.defuzzifier);
     input_counts.insert(spec.inputs.size());
     for (const Rule& rule : spec.rules) {
-      const bool many = std::count_if(rule.antecedent.begin(), rule.antecedent.end(),
-                                      [](int t) { return t != Rule::kAnyTerm; }) > 1;
-      if (many && rule.connective == Connective::kAnd) ands.insert(spec.inference.and_operator);
-      if (many && rule.connective == Connective::kOr) ors.insert(spec.inference.or_operator);
-      or_rule = or_rule || rule.connective == Connective::kOr;
-      partial_rule = partial_rule || std::count(rule.antecedent.begin(), rule.antecedent.end(), Rule::kAnyTerm) > 0;
+      const FlatAntecedent flat = *flat_antecedent(rule, spec.inputs.size());
+      const long tests = std::count_if(flat.terms.begin(), flat.terms.end(), [](int t) { return t != Rule::kAnyTerm; });
+      const bool is_or = flat.connective == FlatAntecedent::Connective::kOr;
+      if (tests > 1 && !is_or) ands.insert(spec.blocks[0].conjunction);
+      if (tests > 1 && is_or) ors.insert(spec.blocks[0].disjunction);
+      or_rule = or_rule || is_or;
+      partial_rule = partial_rule || tests < static_cast<long>(spec.inputs.size());
     }
-    if (spec.is_mamdani()) {
-      implications.insert(spec.inference.implication);
-      aggregations.insert(spec.inference.aggregation);
+    if (mamdani) {
+      implications.insert(spec.blocks[0].implication);
+      aggregations.insert(*output.aggregation);
     }
   }
   EXPECT_GE(controllers, 8);
@@ -515,12 +528,12 @@ TEST(ParityControllers, CoverEveryShapeAndMethod) {
                       Shape::kSigmoid, Shape::kSigmoidDifference, Shape::kSigmoidProduct, Shape::kZShape,
                       Shape::kSShape, Shape::kPiShape})
     EXPECT_TRUE(shapes.count(shape)) << shape_name(shape);
-  EXPECT_EQ(kinds, (std::set<OutputKind>{OutputKind::kConstant, OutputKind::kLinear, OutputKind::kMamdani}));
+  EXPECT_EQ(kinds, (std::set<std::string>{"constant", "linear", "mamdani"}));
   EXPECT_EQ(defuzzifiers.size(), 7u);
-  EXPECT_EQ(ands, (std::set<AndOperator>{AndOperator::kMin, AndOperator::kProduct}));
-  EXPECT_EQ(ors, (std::set<OrOperator>{OrOperator::kMax, OrOperator::kProbabilistic}));
-  EXPECT_EQ(implications, (std::set<Implication>{Implication::kMin, Implication::kProduct}));
-  EXPECT_EQ(aggregations, (std::set<Aggregation>{Aggregation::kMax, Aggregation::kSum}));
+  EXPECT_EQ(ands, (std::set<TNorm>{TNorm::kMinimum, TNorm::kProduct}));
+  EXPECT_EQ(ors, (std::set<SNorm>{SNorm::kMaximum, SNorm::kProbabilisticSum}));
+  EXPECT_EQ(implications, (std::set<TNorm>{TNorm::kMinimum, TNorm::kProduct}));
+  EXPECT_EQ(aggregations, (std::set<SNorm>{SNorm::kMaximum, SNorm::kUnboundedSum}));
   EXPECT_EQ(input_counts, (std::set<size_t>{1, 2, 3}));
   EXPECT_TRUE(or_rule);
   EXPECT_TRUE(partial_rule);
@@ -669,20 +682,29 @@ TEST(OracleDisagreements, AreMeasured) {
   }
   EXPECT_EQ(fl_max_vs_sum, 0.0);
   EXPECT_GT(octave_max_vs_fl, 0.5);
-  std::printf("(a) nguyen_vu_2021 with AggMethod='max', %zu points: fuzzylite max vs sum %s, Octave vs fuzzylite %s\n",
-              nv_points.size(), scientific(fl_max_vs_sum).c_str(), scientific(octave_max_vs_fl).c_str());
-  EXPECT_THROW(interop::import_text(nv_max, "nv_max.fis", Format::kFis), SpecError);
+  // MATLAB ignores a Sugeno system's AggMethod: flcgen imports it and sums, as fuzzylite does.
+  const Engine nv_max_engine(interop::import_text(nv_max, "nv_max.fis", Format::kFis));
+  double flcgen_vs_fl = 0.0;
+  for (const std::vector<double>& x : nv_points) raise(flcgen_vs_fl, std::fabs(nv_max_engine.evaluate(x.data()) - fuzzylite_fis(nv, x)));
+  EXPECT_LE(flcgen_vs_fl, kTolerance);
+  std::printf("(a) nguyen_vu_2021 with AggMethod='max', %zu points: fuzzylite max vs sum %s, Octave vs fuzzylite %s, "
+              "flcgen vs fuzzylite %s\n",
+              nv_points.size(), scientific(fl_max_vs_sum).c_str(), scientific(octave_max_vs_fl).c_str(),
+              scientific(flcgen_vs_fl).c_str());
 
-  // (c) dsigmf: Octave max(0, min(1, f1 - f2)), fuzzylite |f1 - f2|.
+  // (c) dsigmf: MATLAB f1 - f2 (flcgen, a .fis keeping MATLAB's meaning), Octave max(0, min(1,
+  // f1 - f2)), fuzzylite |f1 - f2|.
+  const Engine dsigmf_engine(interop::import_text(kDsigmfProbe, "dsigmf.fis", Format::kFis));
   for (size_t i = 0; i < dsigmf_points.size(); ++i) {
     const double x = dsigmf_points[i][0];
     const double difference = logistic(2, 0, x) - logistic(8, 1, x);
     EXPECT_NEAR(run.results[dsigmf_job].outputs[i], std::clamp(difference, 0.0, 1.0), 1e-12) << "x = " << x;
     EXPECT_NEAR(fuzzylite_fis(kDsigmfProbe, dsigmf_points[i]), std::fabs(difference), 1e-12) << "x = " << x;
-    std::printf("(c) dsigmf [2 0 8 1] at %g: f1 - f2 = %.6f, Octave %.6f, fuzzylite %.6f\n", x, difference,
-                run.results[dsigmf_job].outputs[i], fuzzylite_fis(kDsigmfProbe, dsigmf_points[i]));
+    EXPECT_NEAR(dsigmf_engine.evaluate(&x), difference, 1e-12) << "x = " << x;
+    std::printf("(c) dsigmf [2 0 8 1] at %g: f1 - f2 = %.6f, Octave %.6f, fuzzylite %.6f, flcgen %.6f\n", x, difference,
+                run.results[dsigmf_job].outputs[i], fuzzylite_fis(kDsigmfProbe, dsigmf_points[i]),
+                dsigmf_engine.evaluate(&x));
   }
-  EXPECT_THROW(interop::import_text(kDsigmfProbe, "dsigmf.fis", Format::kFis), SpecError);
 
   // (d) AggMethod='sum' is the unbounded sum in Octave, fuzzylite and flcgen.
   {
@@ -697,8 +719,9 @@ TEST(OracleDisagreements, AreMeasured) {
     EXPECT_NEAR(octave, octave_defuzz(Defuzzifier::kCentroid, engine.output_samples(), unbounded), 1e-12);
     EXPECT_GT(std::fabs(octave - octave_defuzz(Defuzzifier::kCentroid, engine.output_samples(), bounded)), 1e-3);
     EXPECT_NEAR(engine.evaluate(&x), octave, kTolerance);  // both sets are 0 at the ends of the range
-    sum_spec.inference.sampling = Inference::Sampling::kMidpoint;
-    sum_spec.inference.resolution = 100;
+    sum_spec.semantics = Semantics::kFuzzylite;
+    sum_spec.outputs[0].sampling = Sampling::kMidpoint;
+    sum_spec.outputs[0].resolution = 100;
     EXPECT_NEAR(Engine(sum_spec).evaluate(&x), fuzzylite_fis(kSumProbe, {x}), kTolerance);
     std::printf("(d) sum of two full rules: aggregate up to %.4f; Octave %.12f, bounded sum would give %.12f\n",
                 y_max, octave, octave_defuzz(Defuzzifier::kCentroid, engine.output_samples(), bounded));
@@ -706,7 +729,7 @@ TEST(OracleDisagreements, AreMeasured) {
 
   // (e) No rule fires. Octave: centroid 0/0, the bisector's last index, the maximum-based ones
   // over a set that is 0 everywhere; a Sugeno system fails. fuzzylite: the output's default
-  // (NaN, a .fis has none). flcgen: the spec's default, the middle of the range on import.
+  // (NaN, a .fis has none). MATLAB and flcgen: the middle of the range.
   const double expected_octave[] = {std::numeric_limits<double>::quiet_NaN(), 101.0, 50.0, 0.0, 100.0};
   for (size_t m = 0; m < no_rule_jobs.size(); ++m) {
     const oracle::OctaveResult& result = run.results[no_rule_jobs[m]];
@@ -732,18 +755,23 @@ TEST(OracleDisagreements, AreMeasured) {
   std::printf("(e) no Sugeno rule fires: Octave fails (%s), fuzzylite NaN, flcgen 50\n",
               run.results[fan_job].error->c_str());
 
-  // (f) An input beyond its range: Octave refuses the whole batch, fuzzylite evaluates the terms
-  // there, flcgen clamps it onto the range first.
+  // (f) An input beyond its range: Octave refuses the whole batch; MATLAB (a warning), fuzzylite
+  // and flcgen reading a .fis evaluate the terms there; a flcgen spec that locks its inputs'
+  // ranges (the YAML default) clamps it onto the range first.
   ASSERT_TRUE(run.results[range_job].error);
   EXPECT_NE(run.results[range_job].error->find("matrix of input values"), std::string::npos);
   {
-    const Spec spec = interop::import_text(smooth, "smooth.fis", Format::kFis);
+    Spec spec = interop::import_text(smooth, "smooth.fis", Format::kFis);
     const double inside[2] = {0.3, 1.5}, beyond[2] = {0.3, 2.0};
-    EXPECT_EQ(Engine(spec).evaluate(beyond), Engine(spec).evaluate(inside));
     const double fl_inside = fuzzylite_fis(smooth, {0.3, 1.5}), fl_beyond = fuzzylite_fis(smooth, {0.3, 2.0});
     EXPECT_GT(std::fabs(fl_beyond - fl_inside), 1e-6);
-    std::printf("(f) velocity 2.0 of [0, 1.5]: Octave fails (%s); fuzzylite %.9f (%.9f at 1.5); flcgen %.9f, as at 1.5\n",
-                run.results[range_job].error->c_str(), fl_beyond, fl_inside, Engine(spec).evaluate(beyond));
+    EXPECT_NEAR(Engine(spec).evaluate(beyond), fl_beyond, kTolerance);
+    for (InputVariable& input : spec.inputs) input.lock_range = true;
+    EXPECT_EQ(Engine(spec).evaluate(beyond), Engine(spec).evaluate(inside));
+    std::printf("(f) velocity 2.0 of [0, 1.5]: Octave fails (%s); fuzzylite %.9f (%.9f at 1.5); flcgen as the .fis "
+                "reads %.9f, locked to the range %.9f\n",
+                run.results[range_job].error->c_str(), fl_beyond, fl_inside,
+                Engine(interop::import_text(smooth, "smooth.fis", Format::kFis)).evaluate(beyond), Engine(spec).evaluate(beyond));
   }
   // Octave's own limits: no vertical edge in trimf/trapmf, an integer gbellmf slope.
   ASSERT_TRUE(run.results[vertical_job].error);

@@ -232,9 +232,9 @@ TEST(Objective, DivergenceScoresThePenaltyNeverNaN) {
   Spec flipped_convention = paper_spec();
   flipped_convention.heading_error_sign = HeadingErrorSign::kTargetMinusRobot;
   Spec wrong_sign = paper_spec();
-  for (OutputTerm& term : wrong_sign.output.terms) term.value = -term.value;
+  for (OutputTerm& term : wrong_sign.outputs[0].terms) term.value = -term.value;
   Spec not_a_number = paper_spec();
-  for (OutputTerm& term : not_a_number.output.terms)
+  for (OutputTerm& term : not_a_number.outputs[0].terms)
     if (term.value != 0.0) term.value = std::nan("");
 
   for (ObjectiveCombination combine : {ObjectiveCombination::kWeightedSum, ObjectiveCombination::kMinimax}) {

@@ -39,7 +39,7 @@ std::vector<double> distinct_breakpoints(const InputVariable& input) {
 
 std::vector<double> constants_in_order(const Spec& spec) {
   std::vector<double> values;
-  for (const OutputTerm& term : spec.output.terms) values.push_back(term.value);
+  for (const OutputTerm& term : spec.outputs[0].terms) values.push_back(term.value);
   return values;
 }
 
@@ -224,12 +224,12 @@ std::string check_decoded(const Spec& original, const ParameterCoding& coding, c
   if (tuning.output) {
     double scale = 1.0;
     for (size_t k = 0; k < coding.size(); ++k)
-      if (coding.parameters()[k].name == original.output.name + ".scale") scale = x[k];
+      if (coding.parameters()[k].name == original.outputs[0].name + ".scale") scale = x[k];
     std::vector<double> original_set = constants_in_order(original), decoded_set = constants_in_order(decoded);
     // validate_spec checks the inputs' terms only; the range of the constants is checked here.
     for (double value : decoded_set)
-      if (!(value >= original.output.min && value <= original.output.max))
-        return original.output.name + ": constant " + std::to_string(value) + " outside the output range";
+      if (!(value >= original.outputs[0].min && value <= original.outputs[0].max))
+        return original.outputs[0].name + ": constant " + std::to_string(value) + " outside the output range";
     // The constants keep the order they had, term by term.
     std::vector<size_t> order(original_set.size());
     for (size_t k = 0; k < order.size(); ++k) order[k] = k;
@@ -239,18 +239,18 @@ std::string check_decoded(const Spec& original, const ParameterCoding& coding, c
       sorted_before.push_back(original_set[k]);
       sorted_after.push_back(decoded_set[k]);
     }
-    const double center = 0.5 * (original.output.min + original.output.max);
+    const double center = 0.5 * (original.outputs[0].min + original.outputs[0].max);
     const std::string why =
         check_ordered_set(sorted_before, sorted_after,
-                          {tuning.output->symmetric, center, tuning.min_gap * (original.output.max - original.output.min)},
+                          {tuning.output->symmetric, center, tuning.min_gap * (original.outputs[0].max - original.outputs[0].min)},
                           scale);
-    if (!why.empty()) return original.output.name + ": " + why;
+    if (!why.empty()) return original.outputs[0].name + ": " + why;
     const double outermost = std::max(std::abs(sorted_after.front() - center), std::abs(sorted_after.back() - center));
     const double original_outermost =
         std::max(std::abs(sorted_before.front() - center), std::abs(sorted_before.back() - center));
     if (outermost > tuning.output->max_scale * original_outermost + kRounding ||
         outermost < tuning.output->min_scale * original_outermost - kRounding)
-      return original.output.name + ": outermost constant " + std::to_string(outermost) + " outside the scale range";
+      return original.outputs[0].name + ": outermost constant " + std::to_string(outermost) + " outside the scale range";
   }
 
   for (const auto& [key, bounds] : tuning.guidance)
@@ -365,10 +365,10 @@ TEST(ParameterCoding, TheCheckerRejectsDamagedControllers) {
             }).find("ends moved"),
             std::string::npos);
   // Constants out of antisymmetry, and out of the output range (validate_spec).
-  EXPECT_NE(damaged([](Spec& s) { s.output.terms[1].value = -2.9; }).find("omega: not mirror-symmetric"),
+  EXPECT_NE(damaged([](Spec& s) { s.outputs[0].terms[1].value = -2.9; }).find("omega: not mirror-symmetric"),
             std::string::npos);
-  EXPECT_NE(damaged([](Spec& s) { s.output.terms[0].value = -4.9; }).find("omega: ends moved"), std::string::npos);
-  EXPECT_NE(damaged([](Spec& s) { s.output.terms[0].value = -6.0; }).find("outside the output range"),
+  EXPECT_NE(damaged([](Spec& s) { s.outputs[0].terms[0].value = -4.9; }).find("omega: ends moved"), std::string::npos);
+  EXPECT_NE(damaged([](Spec& s) { s.outputs[0].terms[0].value = -6.0; }).find("outside the output range"),
             std::string::npos);
   EXPECT_NE(damaged([](Spec& s) { s.guidance.lookahead_time_s = 0.51; }).find("lookahead_time_s"), std::string::npos);
 }

@@ -128,7 +128,7 @@ TEST(TuneCli, MistunedSpecImprovesAndOnlyTheTunedNumbersChange) {
               report["controller_after"][input.name + ".breakpoints"].get<std::vector<double>>())
         << input.name;
   }
-  for (const OutputTerm& term : tuned.output.terms)
+  for (const OutputTerm& term : tuned.outputs[0].terms)
     EXPECT_EQ(term.value, report["controller_after"]["omega.constants"][term.name].get<double>()) << term.name;
   EXPECT_EQ(tuned.guidance.lookahead_time_s, report["controller_after"]["lookahead_time_s"].get<double>());
 

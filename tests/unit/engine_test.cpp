@@ -94,9 +94,10 @@ std::string paper_rule_list(bool collapse_z_row) {
   std::string out = "  list:\n";
   bool z_written = false;
   for (const Rule& rule : spec.rules) {
-    const std::string& h = heading.terms[rule.antecedent[0]].name;
-    const std::string& v = velocity.terms[rule.antecedent[1]].name;
-    const std::string& then = spec.output.terms[rule.consequent].name;
+    const FlatAntecedent flat = *flat_antecedent(rule, 2);
+    const std::string& h = heading.terms[static_cast<size_t>(flat.terms[0])].name;
+    const std::string& v = velocity.terms[static_cast<size_t>(flat.terms[1])].name;
+    const std::string& then = spec.outputs[0].terms[static_cast<size_t>(rule.conclusions[0].term)].name;
     if (collapse_z_row && h == "Z") {
       if (!z_written) out += "    - if: {heading_error: Z}\n      then: Z\n";
       z_written = true;
@@ -241,7 +242,7 @@ TEST(EngineSmall, DefaultWhenNoRuleFires) {
   for (const char* and_operator : {"product", "min"}) {
     const Engine engine(load_small(dir, and_operator, kSmallListWithGap));
     const double corner[2] = {1.0, 1.0};
-    EXPECT_EQ(engine.total_weight(corner), 0.0) << and_operator;
+    EXPECT_FALSE(engine.fires(corner, 0)) << and_operator;
     EXPECT_EQ(engine.evaluate(1.0, 1.0), 0.25) << and_operator << ": the declared default";
     EXPECT_EQ(engine.evaluate(5.0, 7.0), 0.25) << and_operator << ": clamped into the gap";
     // Next to the gap the remaining rules fire and the default plays no part.
@@ -294,7 +295,7 @@ TEST(EnginePaper, DensePathAndRulePathAgree) {
   TempDir dir;
   const Spec collapsed = load_spec(dir.write("paper_collapsed.yaml", paper_with_rules(paper_rule_list(true))));
   ASSERT_EQ(collapsed.rules.size(), 41u);
-  ASSERT_EQ(collapsed.rules[20].antecedent[1], Rule::kAnyTerm);  // the Z row rule, written 5th
+  ASSERT_EQ(flat_antecedent(collapsed.rules[20], 2)->terms[1], Rule::kAnyTerm);  // the Z row rule, written 5th
   const Engine dense(paper_spec()), general(collapsed);
   for (int i = 0; i <= 80; ++i)
     for (int j = 0; j <= 40; ++j) {

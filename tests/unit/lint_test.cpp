@@ -155,7 +155,7 @@ TEST(LintCoverage, VerticalEdgeMeetingASlopeIsNotAGap) {
   EXPECT_TRUE(findings.empty()) << all_text(findings);
   const Engine engine(spec);
   const double edge = 0.5;
-  EXPECT_EQ(engine.total_weight(&edge), 1.0);
+  EXPECT_TRUE(engine.fires(&edge, 0));
   EXPECT_EQ(engine.evaluate(&edge), 1.0);  // HIGH alone, not the default 0.5
 }
 

@@ -191,26 +191,32 @@ TEST(EngineMamdani, EndpointSamplingIncludesBothEnds) {
             1.0);
 }
 
-TEST(EngineMamdani, DefaultWhenNoRuleFiresOrTheAggregateIsEmpty) {
+TEST(EngineMamdani, DefaultWhenNoRuleFiresAndTheEmptyAggregateAsEachToolReadsIt) {
   const TempDir dir;
   const Engine engine(load_mamdani(dir, "  resolution: 4", kUpAndDown));
   EXPECT_EQ(engine.evaluate(std::array{0.0}.data()), 0.3);  // neither ONE nor HALF
-  EXPECT_EQ(engine.total_weight(std::array{0.0}.data()), 0.0);
+  EXPECT_FALSE(engine.fires(std::array{0.0}.data(), 0));
   EXPECT_TRUE(std::isnan(engine.evaluate(std::array{std::nan("")}.data())));
   // SLIVER lies between two samples: the rule fires, the sampled set is 0 everywhere.
   const Engine sliver(load_mamdani(dir, "  resolution: 4", "    - {if: {x: ONE}, then: SLIVER}"));
-  EXPECT_GT(sliver.total_weight(std::array{1.0}.data()), 0.0);
-  EXPECT_EQ(sliver.evaluate(std::array{1.0}.data()), 0.3);
+  const std::vector<double> aggregate = sliver.aggregate(std::array{1.0}.data());
+  EXPECT_TRUE(std::all_of(aggregate.begin(), aggregate.end(), [](double a) { return a == 0.0; }));
+  EXPECT_FALSE(sliver.fires(std::array{1.0}.data(), 0));  // the coverage lint's gap
+  // fuzzylite's centroid of an empty aggregate is 0/0; MATLAB answers the middle of the range.
+  EXPECT_TRUE(std::isnan(sliver.evaluate(std::array{1.0}.data())));
+  Spec matlab = load_mamdani(dir, "  resolution: 4", "    - {if: {x: ONE}, then: SLIVER}");
+  matlab.semantics = Semantics::kMatlab;
+  EXPECT_EQ(Engine(matlab).evaluate(std::array{1.0}.data()), 0.5 * (matlab.outputs[0].min + matlab.outputs[0].max));
 }
 
 TEST(EngineMamdani, DefaultsToCentroidAtAHundredMidpoints) {
   const TempDir dir;
   const Spec spec = load_mamdani(dir, "  and: min", kUpWhenOne);
-  EXPECT_EQ(spec.inference.defuzzifier, Defuzzifier::kCentroid);
-  EXPECT_EQ(spec.inference.resolution, 100);
-  EXPECT_EQ(spec.inference.sampling, Inference::Sampling::kMidpoint);
-  EXPECT_EQ(spec.inference.implication, Implication::kMin);
-  EXPECT_EQ(spec.inference.aggregation, Aggregation::kMax);
+  EXPECT_EQ(spec.outputs[0].defuzzifier, Defuzzifier::kCentroid);
+  EXPECT_EQ(spec.outputs[0].resolution, 100);
+  EXPECT_EQ(spec.outputs[0].sampling, Sampling::kMidpoint);
+  EXPECT_EQ(spec.blocks[0].implication, TNorm::kMinimum);
+  EXPECT_EQ(spec.outputs[0].aggregation, SNorm::kMaximum);
   EXPECT_NEAR(Engine(spec).evaluate(std::array{1.0}.data()), 2.0 / 3.0 - 1.0 / 60000.0, 1e-15);
 }
 
@@ -289,30 +295,30 @@ TEST(SpecLoader, ReadsSmoothParametersLinearTermsAndOrRules) {
   const Term& med = spec.inputs[1].terms[1];
   EXPECT_EQ(med.shape, Shape::kPiShape);
   EXPECT_EQ(med.points, (std::array<double, 4>{0.2, 0.6, 0.8, 1.3}));
-  EXPECT_EQ(spec.output.kind, OutputKind::kLinear);
-  EXPECT_EQ(spec.output.terms[0].coefficients, (std::vector<double>{-1.5, 0.8}));
-  EXPECT_EQ(spec.output.terms[0].value, 0.5);
-  EXPECT_EQ(spec.inference.or_operator, OrOperator::kProbabilistic);
-  EXPECT_EQ(spec.inference.and_operator, AndOperator::kMin);
+  EXPECT_TRUE(spec.outputs[0].all_terms(OutputTerm::Form::kLinear));
+  EXPECT_EQ(spec.outputs[0].terms[0].coefficients, (std::vector<double>{-1.5, 0.8}));
+  EXPECT_EQ(spec.outputs[0].terms[0].value, 0.5);
+  EXPECT_EQ(spec.blocks[0].disjunction, SNorm::kProbabilisticSum);
+  EXPECT_EQ(spec.blocks[0].conjunction, TNorm::kMinimum);
   ASSERT_EQ(spec.rules.size(), 6u);
-  EXPECT_EQ(spec.rules[1].connective, Connective::kAnd);
-  EXPECT_EQ(spec.rules[2].connective, Connective::kOr);
-  EXPECT_EQ(spec.rules[2].antecedent, (std::vector<int>{1, 1}));
+  EXPECT_EQ(flat_antecedent(spec.rules[1], spec.inputs.size())->connective, FlatAntecedent::Connective::kAnd);
+  EXPECT_EQ(flat_antecedent(spec.rules[2], spec.inputs.size())->connective, FlatAntecedent::Connective::kOr);
+  EXPECT_EQ(flat_antecedent(spec.rules[2], spec.inputs.size())->terms, (std::vector<int>{1, 1}));
 
   const TempDir dir;
   std::string text = test_support::read_text(std::string(FLCGEN_SOURCE_DIR) + "/specs/examples/sigmoid_linear_or.yaml");
   text = test_support::replace_once(text, "coefficients: {heading_error: -1.5, velocity: 0.8}",
                                     "coefficients: {velocity: 0.8, heading_error: -1.5}");
-  EXPECT_EQ(load_spec(dir.write("swapped.yaml", text)).output.terms[0].coefficients, (std::vector<double>{-1.5, 0.8}));
+  EXPECT_EQ(load_spec(dir.write("swapped.yaml", text)).outputs[0].terms[0].coefficients, (std::vector<double>{-1.5, 0.8}));
 
   const Spec mamdani = load_spec(std::string(FLCGEN_SOURCE_DIR) + "/specs/examples/mamdani_smooth.yaml");
-  EXPECT_EQ(mamdani.output.kind, OutputKind::kMamdani);
-  EXPECT_EQ(mamdani.output.terms[0].set.shape, Shape::kGaussian2);
-  EXPECT_EQ(mamdani.output.terms[0].set.name, "HARD_L");
-  EXPECT_EQ(mamdani.inference.defuzzifier, Defuzzifier::kBisector);
-  EXPECT_EQ(mamdani.inference.resolution, 200);
-  EXPECT_EQ(mamdani.inference.implication, Implication::kProduct);
-  EXPECT_EQ(mamdani.inference.aggregation, Aggregation::kSum);
+  EXPECT_EQ(mamdani.outputs[0].kind, OutputKind::kMamdani);
+  EXPECT_EQ(mamdani.outputs[0].terms[0].set.shape, Shape::kGaussian2);
+  EXPECT_EQ(mamdani.outputs[0].terms[0].set.name, "HARD_L");
+  EXPECT_EQ(mamdani.outputs[0].defuzzifier, Defuzzifier::kBisector);
+  EXPECT_EQ(mamdani.outputs[0].resolution, 200);
+  EXPECT_EQ(mamdani.blocks[0].implication, TNorm::kProduct);
+  EXPECT_EQ(mamdani.outputs[0].aggregation, SNorm::kUnboundedSum);
 }
 
 }  // namespace

@@ -120,13 +120,13 @@ ParameterCoding::ParameterCoding(const Spec& spec) : base_(spec) {
   if (tuning.output) {
     output_free_ = true;
     std::vector<double> constants;
-    for (const OutputTerm& term : spec.output.terms) constants.push_back(term.value);
-    const double width = spec.output.max - spec.output.min;
-    output_set_ = make_set(constants, tuning.output->symmetric, 0.5 * (spec.output.min + spec.output.max),
-                           tuning.min_gap * width, q_resolution(output_format_of(spec)), spec.output.name, tuning.where);
+    for (const OutputTerm& term : spec.outputs[0].terms) constants.push_back(term.value);
+    const double width = spec.outputs[0].max - spec.outputs[0].min;
+    output_set_ = make_set(constants, tuning.output->symmetric, 0.5 * (spec.outputs[0].min + spec.outputs[0].max),
+                           tuning.min_gap * width, q_resolution(output_format_of(spec)), spec.outputs[0].name, tuning.where);
     if (tuning.output->min_scale < tuning.output->max_scale || tuning.output->max_scale < 1.0) {
       output_scale_parameter_ = static_cast<int>(parameters_.size());
-      parameters_.push_back({spec.output.name + ".scale", tuning.output->min_scale, tuning.output->max_scale,
+      parameters_.push_back({spec.outputs[0].name + ".scale", tuning.output->min_scale, tuning.output->max_scale,
                              std::clamp(1.0, tuning.output->min_scale, tuning.output->max_scale)});
     }
   }
@@ -171,7 +171,7 @@ Spec ParameterCoding::decode(const std::vector<double>& raw, Rounding rounding) 
   if (output_free_) {
     const std::vector<double> moved = output_set_.decode(x.data() + output_set_.first_parameter, rounding);
     const double scale = output_scale_parameter_ >= 0 ? x[static_cast<size_t>(output_scale_parameter_)] : 1.0;
-    for (OutputTerm& term : spec.output.terms) {
+    for (OutputTerm& term : spec.outputs[0].terms) {
       const size_t rank = static_cast<size_t>(
           std::lower_bound(output_set_.values.begin(), output_set_.values.end(), term.value) - output_set_.values.begin());
       term.value = scale == 1.0 ? moved[rank]

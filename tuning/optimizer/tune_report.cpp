@@ -24,10 +24,10 @@ nlohmann::ordered_json controller_values(const Spec& spec) {
       if (term.piecewise_linear()) points.insert(term.points.begin(), term.points.begin() + term.point_count());
     out[input.name + ".breakpoints"] = std::vector<double>(points.begin(), points.end());
   }
-  if (spec.output.kind == OutputKind::kConstant) {
+  if (spec.outputs[0].is_constant_sugeno()) {
     nlohmann::ordered_json constants;
-    for (const OutputTerm& term : spec.output.terms) constants[term.name] = term.value;
-    out[spec.output.name + ".constants"] = constants;
+    for (const OutputTerm& term : spec.outputs[0].terms) constants[term.name] = term.value;
+    out[spec.outputs[0].name + ".constants"] = constants;
   }
   for (const GuidanceField& field : kGuidanceFields) out[field.key] = spec.guidance.*field.member;
   return out;

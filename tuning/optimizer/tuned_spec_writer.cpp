@@ -84,9 +84,10 @@ std::string write_tuned_spec(const std::string& original_text, const Spec& origi
     }
   }
   // Only constants are tuned (load_spec refuses tuning.output for linear and Mamdani outputs).
-  for (size_t t = 0; t < original.output.terms.size() && original.output.kind == OutputKind::kConstant; ++t) {
-    const YAML::Node number = root["output"]["terms"][original.output.terms[t].name];
-    patcher.replace(number, original.output.terms[t].value, tuned.output.terms[t].value);
+  const OutputVariable& output = original.outputs[0];
+  for (size_t t = 0; t < output.terms.size() && original.outputs.size() == 1 && output.is_constant_sugeno(); ++t) {
+    const YAML::Node number = root["output"]["terms"][output.terms[t].name];
+    patcher.replace(number, output.terms[t].value, tuned.outputs[0].terms[t].value);
   }
   const auto rewrite_guidance = [&](const char* key, double old_value, double new_value) {
     if (old_value == new_value) return;

@@ -92,7 +92,7 @@ void write_plots(const std::string& dir, const Spec& spec, const std::vector<Spe
   }
   if (spec.inputs.size() == 2) {
     write_file_atomically(data_dir + "/surface.dat", surface_data(spec));
-    script += output("surface.png") + "set title 'Control surface: " + spec.output.name + " (" + spec.output.unit +
+    script += output("surface.png") + "set title 'Control surface: " + spec.outputs[0].name + " (" + spec.outputs[0].unit +
               ")'\nset xlabel '" + spec.inputs[0].name + "'\nset ylabel '" + spec.inputs[1].name +
               "'\nset pm3d\nset hidden3d\nset view 60,30\nsplot 'surface.dat' using 1:2:3 with pm3d notitle\nunset pm3d\n";
   }

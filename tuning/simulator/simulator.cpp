@@ -22,6 +22,16 @@ ControllerInputMap ControllerInputMap::from_spec(const Spec& spec) {
   }
   if (map.heading_error_index < 0)
     throw SpecError({spec.source_path, 1, 1}, "the simulator needs an input with role: heading_error");
+  if (!spec.robot)
+    throw SpecError({spec.source_path, 1, 1}, "the robot simulator needs the spec's 'robot:' section (wheel_radius_m, "
+                                              "track_width_m, wheel_speed_limit_radps)");
+  if (spec.steering_output() < 0)
+    throw SpecError({spec.source_path, 1, 1}, "the robot simulator steers with the controller's one output; this spec has " +
+                                                  std::to_string(spec.outputs.size()));
+  for (const OutputVariable& output : spec.outputs)
+    if (output.default_value != output.default_value)
+      throw SpecError(output.where, "output '" + output.name + "' has the default NaN (no rule fired), which cannot "
+                                    "steer a robot; set 'default:' to a number in its range");
   return map;
 }
 

@@ -105,8 +105,8 @@ TrackingMetrics simulate(const Spec& spec, const Controller& controller, const R
                          const SimulationOptions& options, std::vector<TraceSample>* trace) {
   const ControllerInputMap map = ControllerInputMap::from_spec(spec);
   const double speed = options.speed_mps, period = spec.control_period_s;
-  const double radius = spec.robot.wheel_radius_m, track = spec.robot.track_width_m;
-  const double limit = spec.robot.wheel_speed_limit_radps;
+  const double radius = spec.robot->wheel_radius_m, track = spec.robot->track_width_m;
+  const double limit = spec.robot->wheel_speed_limit_radps;
   const double lookahead_m = spec.guidance.lookahead_m(speed);
   const double error_sign = spec.heading_error_sign == HeadingErrorSign::kRobotMinusTarget ? 1.0 : -1.0;
   const double omega_sign = spec.omega_sign == OmegaSign::kCounterclockwisePositive ? 1.0 : -1.0;
@@ -158,7 +158,7 @@ TrackingMetrics simulate(const Spec& spec, const Controller& controller, const R
 
   // Realistic plant: measurement noise, encoder-derived speed, latency, motor lag, saturation,
   // wheel-speed disturbance and wheel radii that differ from the nominal one.
-  const RealisticPlant& plant = spec.robot.realistic;
+  const RealisticPlant& plant = spec.robot->realistic;
   detail::NormalNoise noise(detail::mix_seed(options.seed, static_cast<std::uint64_t>(options.trial)));
   const double left_radius = radius * (1.0 + noise(plant.wheel_radius_tolerance));
   const double right_radius = radius * (1.0 + noise(plant.wheel_radius_tolerance));

@@ -1,4 +1,4 @@
-# expect: output 'omega'.terms: expected a mapping of term name to constant for a constant output, got a list (a list of terms is for 'type: linear' or 'type: mamdani')
+# expect: output 'omega'.terms: expected a mapping of term name to constant for a constant output, got a list (a list of terms is for 'type: linear', 'sugeno', 'mamdani' or 'tsukamoto')
 # at: 34:5
 flcgen: 1
 name: sigmoid_linear_or

@@ -1,4 +1,4 @@
-# expect: inference.aggregation: expected one of max, sum, got 'min'
+# expect: inference.aggregation: expected one of max, probabilistic, bounded_sum, drastic_sum, einstein_sum, hamacher_sum, nilpotent_maximum, normalized_sum, sum, got 'min'
 # at: 43:16
 flcgen: 1
 name: mamdani_smooth

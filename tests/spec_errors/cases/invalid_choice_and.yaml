@@ -1,4 +1,4 @@
-# expect: inference.and: expected one of min, product, got 'maximum'
+# expect: inference.and: expected one of min, product, bounded_difference, drastic_product, einstein_product, hamacher_product, nilpotent_minimum, got 'maximum'
 # at: 35:8
 flcgen: 1
 name: nguyen_vu_2021

@@ -1,4 +1,4 @@
-# expect: inference.or: expected one of max, probabilistic, got 'sum'
+# expect: inference.or: expected one of max, probabilistic, bounded_sum, drastic_sum, einstein_sum, hamacher_sum, nilpotent_maximum, normalized_sum, sum, got 'minimum'
 # at: 41:7
 flcgen: 1
 name: sigmoid_linear_or
@@ -38,7 +38,7 @@ output:
 
 inference:
   and: min
-  or: sum
+  or: minimum
   defuzzification: weighted_average
 
 rules:

@@ -1,4 +1,4 @@
-# expect: missing required field 'output'
+# expect: missing required field 'output' (or 'outputs', a list)
 # at: 3:1
 flcgen: 1
 name: nguyen_vu_2021

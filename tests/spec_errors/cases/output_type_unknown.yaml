@@ -1,4 +1,4 @@
-# expect: output 'omega'.type: expected one of constant, linear, mamdani, got 'fuzzy'
+# expect: output 'omega'.type: expected one of constant, linear, sugeno, mamdani, tsukamoto, got 'fuzzy'
 # at: 31:9
 flcgen: 1
 name: gaussian_heading

@@ -1,4 +1,4 @@
-# expect: rules.list[5]: expected exactly one of 'if' (all tests hold) or 'if_any' (any test holds), got neither
+# expect: rules.list[5]: expected exactly one of 'if' (all tests hold), 'if_any' (any test holds) or 'when' (an expression), got none
 # at: 51:7
 flcgen: 1
 name: sigmoid_linear_or

@@ -1,4 +1,4 @@
-# expect: tuning.output: output 'omega' is of type mamdani; tune moves the constants of a constant output only (remove tuning.output)
+# expect: tuning.output: output 'omega' is of type mamdani; tune moves the constants of a single constant output only (remove tuning.output)
 # at: 77:11
 flcgen: 1
 name: mamdani_heading

@@ -1,4 +1,4 @@
-# expect: input 'heading_error'.terms[2]: unknown key 'sigam' (did you mean 'sigma'?); expected one of name, shape, mean, sigma
+# expect: input 'heading_error'.terms[2]: unknown key 'sigam' (did you mean 'sigma'?); expected one of name, label, shape, height, mean, sigma
 # at: 16:48
 flcgen: 1
 name: gaussian_heading

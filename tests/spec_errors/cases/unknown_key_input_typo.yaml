@@ -1,4 +1,4 @@
-# expect: input 'velocity': unknown key 'rnage' (did you mean 'range'?); expected one of name, unit, role, range, terms
+# expect: input 'velocity': unknown key 'rnage' (did you mean 'range'?); expected one of name, label, unit, description, role, range, enabled, lock_range, terms
 # at: 20:5
 flcgen: 1
 name: nguyen_vu_2021

@@ -1,4 +1,4 @@
-# expect: rules.list[4]: unknown key 'if_ani' (did you mean 'if_any'?); expected one of if, if_any, then
+# expect: rules.list[4]: unknown key 'if_ani' (did you mean 'if_any'?); expected one of if, if_any, when, then, weight, enabled
 # at: 50:8
 flcgen: 1
 name: sigmoid_linear_or

@@ -1,4 +1,4 @@
-# expect: unknown key 'descripton' (did you mean 'description'?); expected one of flcgen, name, prefix, description, inputs, output, inference, rules, conventions, robot, control_period_s, guidance, tuning, fixed_point
+# expect: unknown key 'descripton' (did you mean 'description'?); expected one of flcgen, name, label, prefix, description, semantics, tolerance, inputs, output, outputs, inference, rules, rule_blocks, conventions, robot, control_period_s, guidance, tuning, fixed_point
 # at: 6:1
 flcgen: 1
 name: nguyen_vu_2021

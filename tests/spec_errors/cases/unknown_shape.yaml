@@ -1,4 +1,4 @@
-# expect: input 'heading_error'.terms[2].shape: expected one of triangle, trapezoid, left_shoulder, right_shoulder, gaussian, gaussian2, bell, sigmoid, sigmoid_difference, sigmoid_product, z_shape, s_shape, pi_shape, got 'gauss'
+# expect: input 'heading_error'.terms[2].shape: expected one of triangle, trapezoid, left_shoulder, right_shoulder, discrete, gaussian, gaussian2, bell, sigmoid, sigmoid_difference, sigmoid_product, z_shape, s_shape, pi_shape, concave, cosine, spike, binary, constant, function, got 'gauss'
 # at: 16:27
 flcgen: 1
 name: gaussian_heading

@@ -1,0 +1,46 @@
+# expect: rules.matrix: a rule matrix of a spec with 2 outputs needs 'output:' (the output its cells name terms of)
+# at: 40:5
+flcgen: 1
+name: two_outputs
+description: Two inputs, a Sugeno and a Mamdani output, hedges, weights and an expression rule
+
+inputs:
+  - name: error
+    range: [-1.0, 1.0]
+    terms:
+      partition: {names: [NEG, ZERO, POS], peaks: [-1.0, 0.0, 1.0]}
+  - name: rate
+    range: [-1.0, 1.0]
+    terms:
+      - {name: FALLING, shape: left_shoulder, points: [-0.5, 0.0]}
+      - {name: STEADY, shape: discrete, xy: [[-0.5, 0.0], [0.0, 1.0], [0.5, 0.0]]}
+      - {name: RISING, shape: right_shoulder, points: [0.0, 0.5]}
+
+outputs:
+  - name: push
+    type: constant
+    range: [-1.0, 1.0]
+    default: 0.0
+    terms: {LEFT: -1.0, NONE: 0.0, RIGHT: 1.0}
+  - name: alarm
+    type: mamdani
+    range: [0.0, 1.0]
+    default: nan
+    terms:
+      - {name: QUIET, shape: triangle, points: [0.0, 0.0, 0.5]}
+      - {name: LOUD, shape: triangle, points: [0.5, 1.0, 1.0]}
+
+inference:
+  and: min
+  or: max
+  implication: min
+
+rules:
+  matrix:
+    rows: error
+    columns: rate
+    column_terms: [FALLING, STEADY, RISING]
+    table:
+      NEG: [LEFT, LEFT, LEFT]
+      ZERO: [NONE, NONE, NONE]
+      POS: [RIGHT, RIGHT, RIGHT]
