@@ -16,6 +16,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(NLOPT_CXX REQUIRED IMPORTED_TARGET nlopt_cxx)  # the C++ build of NLopt
 pkg_check_modules(UNICORN REQUIRED IMPORTED_TARGET unicorn)  # instruction counts on the Cortex-M4
+pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)  # the expressions of ode plants
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
@@ -52,7 +53,8 @@ add_custom_command(
   DEPENDS ${FLCGEN_EMBEDDED_PATHS} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedFiles.cmake
   COMMENT "Embedding templates" VERBATIM)
 
-# Everything but main(): the spec model, the float engine, the lint, the simulator and the tuner.
+# Everything but main(): the spec model, the float engine, the lint, the simulator, the plant
+# library (simulation/) and the tuner.
 add_library(flcgen_core STATIC
   generator/common/atomic_file.cpp
   generator/common/number_format.cpp
@@ -99,10 +101,25 @@ add_library(flcgen_core STATIC
   tuning/optimizer/tuner.cpp
   tuning/optimizer/tuned_spec_writer.cpp
   tuning/optimizer/tune_report.cpp
+  simulation/common/expression.cpp
+  simulation/common/yaml_expression.cpp
+  simulation/plant/plant.cpp
+  simulation/plant/parameters.cpp
+  simulation/plant/state_space.cpp
+  simulation/plant/transfer_function.cpp
+  simulation/plant/ode.cpp
+  simulation/plant/differential_drive.cpp
+  simulation/plant/plant_description.cpp
+  simulation/plant/plant_yaml.cpp
+  simulation/signal/signal.cpp
+  simulation/signal/signal_yaml.cpp
+  simulation/metrics/metrics.cpp
+  simulation/control/pid.cpp
+  simulation/loop/closed_loop.cpp
 )
-target_include_directories(flcgen_core PUBLIC generator tuning)
+target_include_directories(flcgen_core PUBLIC generator tuning simulation)
 target_link_libraries(flcgen_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json PkgConfig::NLOPT_CXX
-                      Threads::Threads OpenSSL::Crypto PkgConfig::UNICORN)
+                      Threads::Threads OpenSSL::Crypto PkgConfig::UNICORN PkgConfig::MUPARSER)
 target_compile_definitions(flcgen_core PUBLIC FLCGEN_VERSION="${PROJECT_VERSION}")
 flcgen_strict_warnings(flcgen_core)
 

@@ -1,0 +1,3 @@
+flcgen_add_test(plants_test SOURCES
+  state_space_test.cpp transfer_function_test.cpp ode_test.cpp plant_options_test.cpp differential_drive_test.cpp
+  signal_test.cpp metrics_test.cpp pid_test.cpp loop_test.cpp plant_yaml_test.cpp)
