@@ -18,3 +18,4 @@ endfunction()
 
 flcgen_add_bench(engine_bench)
 flcgen_add_bench(simulator_bench)
+flcgen_add_bench(plant_bench)
