@@ -2,6 +2,8 @@
 // 2- and a 4-state linear plant (the plant and loop cost a fuzzy controller adds to) and on the
 // cart-pendulum ODE with RK4. Each run is 100,000 control periods with a step reference and
 // streamed metrics, no trace. ns_per_step = 1e9 / steps_per_s.
+#include <cmath>
+
 #include <benchmark/benchmark.h>
 
 #include "control/pid.hpp"
@@ -110,10 +112,62 @@ void BM_LoopPendulumOde(benchmark::State& state) {
   run(state, *plant, Signal::sine(0.1, 0.5), feedback, 2);
 }
 
+// The floor under BM_LoopPendulumOde: the same model, RK4 and loop with the right-hand side
+// compiled C++ instead of muparser expressions (what a compiled or JIT path could reach).
+class NativePendulum final : public Plant {
+ public:
+  NativePendulum(int substeps, double period_s)
+      : Plant({{"F"}, {"x", "v", "theta", "omega"}, {"x", "v", "theta", "omega"}},
+              {.actuators = {{-20.0, 20.0}}, .initial_state = {0, 0, 0.1, 0}, .divergence_bounds = {{2, -1.2, 1.2}}},
+              period_s, {}),
+        substeps_(substeps) {
+    do_reset(applied_inputs());
+  }
+
+ private:
+  static void rhs(const double* x, double F, double* dx) {
+    constexpr double M = 0.5, m = 0.2, l = 0.3, g = 9.81, b = 0.1;
+    const double s = std::sin(x[2]), c = std::cos(x[2]);
+    const double xdd = (F - b * x[1] + m * s * (l * x[3] * x[3] - g * c)) / (M + m * s * s);
+    dx[0] = x[1];
+    dx[1] = xdd;
+    dx[2] = x[3];
+    dx[3] = (g * s - xdd * c) / l;
+  }
+  void do_step(const InputVector& u) override {
+    const double h = period_s() / substeps_;
+    double k1[4], k2[4], k3[4], k4[4], stage[4];
+    for (int j = 0; j < substeps_; ++j) {
+      rhs(state_.data(), u[0], k1);
+      for (int i = 0; i < 4; ++i) stage[i] = state_[i] + 0.5 * h * k1[i];
+      rhs(stage, u[0], k2);
+      for (int i = 0; i < 4; ++i) stage[i] = state_[i] + 0.5 * h * k2[i];
+      rhs(stage, u[0], k3);
+      for (int i = 0; i < 4; ++i) stage[i] = state_[i] + h * k3[i];
+      rhs(stage, u[0], k4);
+      for (int i = 0; i < 4; ++i) state_[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+    do_reset(u);
+  }
+  void do_reset(const InputVector&) override {
+    for (int i = 0; i < 4; ++i) y_[i] = state_[i];
+  }
+  int substeps_;
+};
+
+void BM_LoopPendulumNative(benchmark::State& state) {
+  NativePendulum plant(static_cast<int>(state.range(0)), 0.01);
+  const auto feedback = [](double r, const OutputVector& y, double) {
+    return 1.0 * y[0] + 2.0 * y[1] + 40.0 * (y[2] - r) + 6.0 * y[3];
+  };
+  run(state, plant, Signal::sine(0.1, 0.5), feedback, 2);
+}
+
 }  // namespace
 
 BENCHMARK(BM_LoopStateSpace2Pid)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LoopStateSpace4Pid)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlantStepStateSpace2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LoopPendulumOde)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LoopPendulumNative)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -84,6 +84,26 @@ int ExpressionSet::add(const std::string& text) {
   return static_cast<int>(parsers_.size()) - 1;
 }
 
+int ExpressionSet::add_list(const std::string& text, int results) {
+  auto parser = std::make_unique<mu::Parser>();
+  try {
+    for (size_t i = 0; i < names_.size(); ++i) parser->DefineVar(names_[i], &slots_[i]);
+    parser->SetExpr(text);
+    int count = 0;
+    parser->Eval(count);
+    if (count != results) throw std::logic_error("expected " + std::to_string(results) + " results");
+  } catch (const mu::Parser::exception_type& e) {
+    throw std::logic_error("a combined expression list failed to compile: " + e.GetMsg());
+  }
+  parsers_.push_back(std::move(parser));
+  return static_cast<int>(parsers_.size()) - 1;
+}
+
+const double* ExpressionSet::evaluate_list(int list) const {
+  int count = 0;
+  return parsers_[static_cast<size_t>(list)]->Eval(count);
+}
+
 double ExpressionSet::evaluate(int expression) const { return parsers_[static_cast<size_t>(expression)]->Eval(); }
 
 }  // namespace flcgen::sim

@@ -39,6 +39,13 @@ class ExpressionSet {
   // the names that exist) or an assignment. Returns the expression's index.
   int add(const std::string& text);
 
+  // A comma-separated list, evaluated in one call, whose items may assign to variables
+  // ("a = x * y, a + 1"): how a model computes its definitions and derivatives together. Only
+  // for text built from expressions that add() has accepted; a failure here is a logic error.
+  int add_list(const std::string& text, int results);
+  // The list's results, in order; `results` of them.
+  const double* evaluate_list(int list) const;
+
   double* slots() { return slots_.data(); }
   double& slot(int i) { return slots_[static_cast<size_t>(i)]; }
   int slot_of(const std::string& name) const;  // -1 when absent

@@ -89,6 +89,13 @@ void check_loop(const Plant& plant, const std::vector<Disturbance>& disturbances
 bool outputs_violate(const OutputVector& y, const std::vector<OutputLimit>& limits);
 bool commands_violate(const InputVector& u, const std::vector<ActuatorLimits>& actuators);
 std::string describe_command(const InputVector& u, const PlantSignature& signature);
+// A plain loop: Eigen's vectorised sum over a vector of runtime size below its maximum makes GCC
+// 12 warn (-Warray-bounds) about packet loads it never executes.
+inline bool all_finite(const InputVector& u) {
+  double sum = 0.0;
+  for (int i = 0; i < u.size(); ++i) sum += u[i];
+  return std::isfinite(sum);
+}
 }  // namespace detail
 
 template <class Controller>
@@ -116,6 +123,7 @@ LoopResult run_loop(Plant& plant, const Signal& reference, const std::vector<Dis
     (disturbances[i].target == Disturbance::Target::kInput ? any_input : any_output) = true;
   }
   OutputVector output_disturbance = OutputVector::Zero(plant.output_count());
+  OutputVector true_outputs, measured_outputs;
   InputVector load = InputVector::Zero(plant.input_count());
   LoopResult result;
   if (options.record_trace) result.trace.start(plant.output_count(), plant.input_count(), samples);
@@ -152,14 +160,18 @@ LoopResult run_loop(Plant& plant, const Signal& reference, const std::vector<Dis
     if (command.size() != plant.input_count())
       throw std::invalid_argument("the controller returned " + std::to_string(command.size()) +
                                   " inputs; the plant has " + std::to_string(plant.input_count()));
-    if (!std::isfinite(command.sum())) {
-      Divergence divergence{DivergenceKind::kNonFiniteCommand, -1, command.sum()};
+    if (!detail::all_finite(command)) {
+      Divergence divergence{DivergenceKind::kNonFiniteCommand, -1, std::numeric_limits<double>::quiet_NaN()};
       result.metrics = metrics.finish_diverged(divergence, detail::describe_command(command, plant.signature()));
       return result;
     }
     const bool violation = (check_commands && detail::commands_violate(command, plant.actuators())) ||
                            (!options.output_limits.empty() && detail::outputs_violate(plant.true_outputs(), options.output_limits));
     metrics.add(r, plant.true_outputs()[tracked], command, violation);
+    if (options.record_trace) {  // the outputs are valid until the step
+      true_outputs = plant.true_outputs();
+      measured_outputs = plant.outputs();
+    }
     plant.set_inputs(command);
     if (any_input) {
       load.setZero();
@@ -168,8 +180,7 @@ LoopResult run_loop(Plant& plant, const Signal& reference, const std::vector<Dis
       plant.set_input_disturbance(load);
     }
     plant.step();
-    if (options.record_trace)
-      result.trace.add(t, r, plant.true_outputs(), plant.outputs(), command, plant.applied_inputs());
+    if (options.record_trace) result.trace.add(t, r, true_outputs, measured_outputs, command, plant.applied_inputs());
   }
   result.metrics = metrics.finish();
   return result;

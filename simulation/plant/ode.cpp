@@ -56,22 +56,33 @@ OdeFunctions::OdeFunctions(const OdeModel& m)
       inputs_(static_cast<int>(m.inputs.size())),
       parameters_(static_cast<int>(m.parameters.size())),
       definitions_(static_cast<int>(m.definitions.size())),
+      outputs_(static_cast<int>(m.outputs.size())),
       time_slot_(states_ + inputs_ + parameters_ + definitions_),
       set_((check_names(m), slot_names(m)), slot_kinds(m)) {
   const auto compile = [&](const std::string& text, ExpressionSite site) {
     try {
-      return set_.add(text);
+      set_.add(text);
     } catch (const ExpressionError& e) {
       throw ModelExpressionError(e, site);
     }
   };
-  for (int i = 0; i < definitions_; ++i)
-    definition_expressions_.push_back(
-        compile(m.definitions[static_cast<size_t>(i)].expression, {ExpressionSite::Part::kDefinition, i}));
-  for (int i = 0; i < states_; ++i)
-    derivative_expressions_.push_back(compile(m.derivatives[static_cast<size_t>(i)], {ExpressionSite::Part::kDerivative, i}));
-  for (int i = 0; i < static_cast<int>(m.outputs.size()); ++i)
-    output_expressions_.push_back(compile(m.outputs[static_cast<size_t>(i)].expression, {ExpressionSite::Part::kOutput, i}));
+  std::string definitions;
+  for (int i = 0; i < definitions_; ++i) {
+    const NamedExpression& d = m.definitions[static_cast<size_t>(i)];
+    compile(d.expression, {ExpressionSite::Part::kDefinition, i});
+    definitions += d.name + " = (" + d.expression + "), ";
+  }
+  std::string derivatives = definitions, outputs = definitions;
+  for (int i = 0; i < states_; ++i) {
+    compile(m.derivatives[static_cast<size_t>(i)], {ExpressionSite::Part::kDerivative, i});
+    derivatives += (i ? ", (" : "(") + m.derivatives[static_cast<size_t>(i)] + ")";
+  }
+  for (int i = 0; i < outputs_; ++i) {
+    compile(m.outputs[static_cast<size_t>(i)].expression, {ExpressionSite::Part::kOutput, i});
+    outputs += (i ? ", (" : "(") + m.outputs[static_cast<size_t>(i)].expression + ")";
+  }
+  derivative_list_ = set_.add_list(derivatives, definitions_ + states_);
+  if (outputs_ > 0) output_list_ = set_.add_list(outputs, definitions_ + outputs_);
   std::vector<double> nominal;
   for (const Parameter& p : m.parameters) nominal.push_back(p.value);
   set_parameters(nominal);
@@ -86,22 +97,22 @@ void OdeFunctions::load(const double* x, const double* u, double t) {
   std::copy(x, x + states_, slots);
   std::copy(u, u + inputs_, slots + states_);
   slots[time_slot_] = t;
-  double* definitions = slots + states_ + inputs_ + parameters_;
-  for (int i = 0; i < definitions_; ++i) definitions[i] = set_.evaluate(definition_expressions_[static_cast<size_t>(i)]);
 }
 
 void OdeFunctions::derivatives(const double* x, const double* u, double t, double* dx) {
   load(x, u, t);
-  for (int i = 0; i < states_; ++i) dx[i] = set_.evaluate(derivative_expressions_[static_cast<size_t>(i)]);
+  const double* results = set_.evaluate_list(derivative_list_);
+  std::copy(results + definitions_, results + definitions_ + states_, dx);
 }
 
 void OdeFunctions::outputs(const double* x, const double* u, double t, double* y) {
-  if (output_expressions_.empty()) {
+  if (outputs_ == 0) {
     std::copy(x, x + states_, y);
     return;
   }
   load(x, u, t);
-  for (size_t i = 0; i < output_expressions_.size(); ++i) y[i] = set_.evaluate(output_expressions_[i]);
+  const double* results = set_.evaluate_list(output_list_);
+  std::copy(results + definitions_, results + definitions_ + outputs_, y);
 }
 
 OdePlant::OdePlant(const OdeModel& model, const PlantOptions& options, double period_s, const Variant& variant)

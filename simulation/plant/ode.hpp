@@ -71,15 +71,18 @@ class OdeFunctions {
   // dx = f(x, u, t).
   void derivatives(const double* x, const double* u, double t, double* dx);
   void outputs(const double* x, const double* u, double t, double* y);
-  bool outputs_are_states() const { return output_expressions_.empty(); }
+  bool outputs_are_states() const { return outputs_ == 0; }
 
  private:
   void load(const double* x, const double* u, double t);
 
-  int states_, inputs_, parameters_, definitions_;
+  int states_, inputs_, parameters_, definitions_, outputs_;
   int time_slot_;
   ExpressionSet set_;
-  std::vector<int> definition_expressions_, derivative_expressions_, output_expressions_;
+  // Each expression is compiled alone first, for its errors; the model is then evaluated as two
+  // comma-separated lists, "d1 = (...), d2 = (...), (f1), (f2)" and the same with the outputs,
+  // one muparser call each instead of one per definition and derivative.
+  int derivative_list_ = -1, output_list_ = -1;
 };
 
 class OdePlant final : public Plant {

@@ -77,9 +77,10 @@ Plant::Plant(PlantSignature signature, const PlantOptions& options, double perio
   initial_state_ = from_values<StateVector>(options.initial_state, states, "initial state");
   state_ = initial_state_;
   y_ = OutputVector::Zero(outputs);
-  command_ = previous_actuated_ = applied_ = initial_input_;
+  command_ = previous_actuated_ = actuated_ = initial_input_;
   load_ = InputVector::Zero(inputs);
-  observed_ = measured_ = y_;
+  observed_values_ = measured_values_ = y_;
+  plain_actuators_ = !has_limits_ && !has_rate_limits_ && dead_time_periods_ == 0;
   delay_line_.assign(static_cast<size_t>(dead_time_periods_), initial_input_);
 }
 
@@ -90,55 +91,72 @@ void Plant::reset(const StateVector& initial_state) {
     throw std::invalid_argument("reset: expected " + std::to_string(state_count()) + " state values");
   state_ = initial_state;
   steps_ = 0;
-  command_ = previous_actuated_ = applied_ = initial_input_;
+  command_ = previous_actuated_ = actuated_ = initial_input_;
+  applied_ = &actuated_;
+  observed_ = &observed_values_;
+  measured_ = &measured_values_;
   load_.setZero();
   has_load_ = false;
   std::fill(delay_line_.begin(), delay_line_.end(), initial_input_);
   delay_head_ = 0;
   sensor_noise_ = noise_origin_;
-  do_reset(applied_);
+  do_reset(actuated_);
+  observed_values_ = measured_values_ = y_;
 }
 
-InputVector Plant::actuate() {
-  InputVector target = command_;
+void Plant::actuate() {
+  const int n = input_count();
+  InputVector& applied = actuated_;
   if (dead_time_periods_ > 0) {
     InputVector& oldest = delay_line_[static_cast<size_t>(delay_head_)];
-    std::swap(target, oldest);
+    for (int i = 0; i < n; ++i) {
+      applied[i] = oldest[i];
+      oldest[i] = command_[i];
+    }
     if (++delay_head_ == dead_time_periods_) delay_head_ = 0;
+  } else {
+    for (int i = 0; i < n; ++i) applied[i] = command_[i];
   }
   if (has_limits_) {
-    for (int i = 0; i < target.size(); ++i) {
+    for (int i = 0; i < n; ++i) {
       const ActuatorLimits& a = actuators_[static_cast<size_t>(i)];
       // std::clamp keeps a NaN command NaN, so the run reports it as divergence.
-      target[i] = std::clamp(target[i], a.min, a.max);
+      applied[i] = std::clamp(applied[i], a.min, a.max);
     }
   }
   if (has_rate_limits_) {
-    for (int i = 0; i < target.size(); ++i) {
+    for (int i = 0; i < n; ++i) {
       const double max_change = actuators_[static_cast<size_t>(i)].rate_per_s * period_s_;
-      target[i] = previous_actuated_[i] + std::clamp(target[i] - previous_actuated_[i], -max_change, max_change);
+      applied[i] = previous_actuated_[i] + std::clamp(applied[i] - previous_actuated_[i], -max_change, max_change);
+      previous_actuated_[i] = applied[i];
     }
-    previous_actuated_ = target;
   }
-  return target;
+  if (has_load_)
+    for (int i = 0; i < n; ++i) applied[i] += load_[i];
 }
 
-void Plant::observe(const OutputVector* output_disturbance) {
-  observed_ = y_;
-  if (output_disturbance) observed_ += *output_disturbance;
-  measured_ = observed_;
-  if (!has_sensor_model_) return;
-  for (int i = 0; i < measured_.size(); ++i) {
+void Plant::sample(const OutputVector* output_disturbance) {
+  const int n = output_count();
+  for (int i = 0; i < n; ++i) observed_values_[i] = y_[i];
+  if (output_disturbance)
+    for (int i = 0; i < n; ++i) observed_values_[i] += (*output_disturbance)[i];
+  for (int i = 0; i < n; ++i) measured_values_[i] = observed_values_[i];
+  for (int i = 0; has_sensor_model_ && i < n; ++i) {
     const SensorModel& s = sensors_[static_cast<size_t>(i)];
-    double value = measured_[i] + sensor_noise_(s.noise_sigma);
+    double value = measured_values_[i] + sensor_noise_(s.noise_sigma);
     if (s.quantum != 0.0) value = s.quantum * std::round(value / s.quantum);
-    measured_[i] = value;
+    measured_values_[i] = value;
   }
+  observed_ = &observed_values_;
+  measured_ = &measured_values_;
 }
 
 Divergence Plant::check_divergence() const {
   // One sum first: any NaN or infinity makes it non-finite, so the common case is one test.
-  if (!std::isfinite(state_.sum() + y_.sum())) {
+  double sum = 0.0;
+  for (int i = 0; i < state_.size(); ++i) sum += state_[i];
+  for (int i = 0; i < y_.size(); ++i) sum += y_[i];
+  if (!std::isfinite(sum)) {
     for (int i = 0; i < state_.size(); ++i)
       if (!std::isfinite(state_[i])) return {DivergenceKind::kNonFiniteState, i, state_[i]};
     for (int i = 0; i < y_.size(); ++i)

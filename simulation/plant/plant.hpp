@@ -120,20 +120,31 @@ class Plant {
 
   // Advances one control period.
   void step() {
-    InputVector actuated = actuate();
-    if (has_load_) actuated += load_;
-    applied_ = actuated;
-    do_step(applied_);
+    if (plain_actuators_ && !has_load_) {
+      applied_ = &command_;  // nothing between the command and the plant
+    } else {
+      actuate();
+      applied_ = &actuated_;
+    }
+    do_step(*applied_);
     ++steps_;
   }
 
   // Samples the outputs at the present time: true_outputs() = y + output_disturbance, outputs() =
-  // what the sensors report of it. Call once per period, before the controller reads them.
-  void observe(const OutputVector* output_disturbance = nullptr);
+  // what the sensors report of it. Call once per period, before the controller reads them; both
+  // are valid until the next step().
+  void observe(const OutputVector* output_disturbance = nullptr) {
+    if (!output_disturbance && !has_sensor_model_) {
+      observed_ = measured_ = &y_;  // a perfect sensor: no copies on the loop's critical path
+      return;
+    }
+    sample(output_disturbance);
+  }
 
-  const OutputVector& outputs() const { return measured_; }
-  const OutputVector& true_outputs() const { return observed_; }
-  const InputVector& applied_inputs() const { return applied_; }
+  const OutputVector& outputs() const { return *measured_; }
+  const OutputVector& true_outputs() const { return *observed_; }
+  // What the plant received over the last step: after dead time, limits and load.
+  const InputVector& applied_inputs() const { return *applied_; }
   const StateVector& state() const { return state_; }
 
   // Non-finite state or output, or a state outside its bound.
@@ -160,7 +171,8 @@ class Plant {
   OutputVector y_;
 
  private:
-  InputVector actuate();
+  void actuate();  // command_ -> actuated_, in place: no temporaries in the step
+  void sample(const OutputVector* output_disturbance);
 
   PlantSignature signature_;
   double period_s_;
@@ -168,14 +180,17 @@ class Plant {
   std::vector<ActuatorLimits> actuators_;
   std::vector<SensorModel> sensors_;
   std::vector<StateBound> bounds_;
-  bool has_limits_ = false, has_rate_limits_ = false, has_sensor_model_ = false;
+  bool has_limits_ = false, has_rate_limits_ = false, has_sensor_model_ = false, plain_actuators_ = true;
   int dead_time_periods_ = 0;
   std::vector<InputVector> delay_line_;  // the last dead_time_periods commands, oldest at delay_head_
   int delay_head_ = 0;
-  InputVector initial_input_, command_, previous_actuated_, applied_, load_;
+  InputVector initial_input_, command_, previous_actuated_, actuated_, load_;
+  const InputVector* applied_ = &actuated_;
   bool has_load_ = false;
   StateVector initial_state_;
-  OutputVector observed_, measured_;
+  OutputVector observed_values_, measured_values_;
+  const OutputVector* observed_ = &observed_values_;
+  const OutputVector* measured_ = &measured_values_;
   NormalNoise sensor_noise_, noise_origin_;
 };
 

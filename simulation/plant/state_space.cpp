@@ -84,10 +84,12 @@ StateSpacePlant::StateSpacePlant(const ContinuousStateSpace& model, PlantSignatu
   do_reset(applied_inputs());
 }
 
+// Plain loops rather than Eigen products: for a handful of states Eigen's general
+// matrix-vector kernel costs more to set up than the arithmetic, and with the state count a
+// template argument the compiler unrolls them completely.
+template <int kStates>
 void StateSpacePlant::compute_outputs(const InputVector& u) {
-  // Plain loops over the runtime sizes: for 1 to 4 states they beat Eigen's general
-  // matrix-vector kernel, whose set-up costs more than the arithmetic.
-  const int n = state_count(), p = output_count(), m = input_count();
+  const int n = kStates > 0 ? kStates : state_count(), p = output_count(), m = input_count();
   for (int r = 0; r < p; ++r) {
     double sum = 0.0;
     for (int c = 0; c < n; ++c) sum += discrete_.C(r, c) * state_[c];
@@ -97,19 +99,30 @@ void StateSpacePlant::compute_outputs(const InputVector& u) {
   }
 }
 
-void StateSpacePlant::do_step(const InputVector& u) {
-  const int n = state_count(), m = input_count();
-  StateVector next(n);
+template <int kStates>
+void StateSpacePlant::advance(const InputVector& u) {
+  const int n = kStates > 0 ? kStates : state_count(), m = input_count();
+  double next[kMaxStates];
   for (int r = 0; r < n; ++r) {
     double sum = 0.0;
     for (int c = 0; c < n; ++c) sum += discrete_.Ad(r, c) * state_[c];
     for (int c = 0; c < m; ++c) sum += discrete_.Bd(r, c) * u[c];
     next[r] = sum;
   }
-  state_ = next;
-  compute_outputs(u);
+  for (int r = 0; r < n; ++r) state_[r] = next[r];
+  compute_outputs<kStates>(u);
 }
 
-void StateSpacePlant::do_reset(const InputVector& u) { compute_outputs(u); }
+void StateSpacePlant::do_step(const InputVector& u) {
+  switch (state_count()) {
+    case 1: advance<1>(u); break;
+    case 2: advance<2>(u); break;
+    case 3: advance<3>(u); break;
+    case 4: advance<4>(u); break;
+    default: advance<0>(u); break;
+  }
+}
+
+void StateSpacePlant::do_reset(const InputVector& u) { compute_outputs<0>(u); }
 
 }  // namespace flcgen::sim

@@ -52,6 +52,10 @@ class StateSpacePlant final : public Plant {
  private:
   void do_step(const InputVector& applied) override;
   void do_reset(const InputVector& applied) override;
+  // kStates > 0: the loops have a compile-time length and unroll; 0: the runtime size.
+  template <int kStates>
+  void advance(const InputVector& applied);
+  template <int kStates>
   void compute_outputs(const InputVector& applied);
 
   DiscreteStateSpace discrete_;
