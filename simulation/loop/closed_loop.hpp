@@ -124,6 +124,12 @@ LoopResult run_loop(Plant& plant, const Signal& reference, const std::vector<Dis
   }
   OutputVector output_disturbance = OutputVector::Zero(plant.output_count());
   OutputVector true_outputs, measured_outputs;
+  InputVector command = InputVector::Zero(plant.input_count());
+  using Returned = std::decay_t<decltype(controller(0.0, plant.outputs(), 0.0))>;
+  if constexpr (std::is_convertible_v<Returned, double>)
+    if (plant.input_count() != 1)
+      throw std::invalid_argument("the controller returns one value; the plant has " +
+                                  std::to_string(plant.input_count()) + " inputs");
   InputVector load = InputVector::Zero(plant.input_count());
   LoopResult result;
   if (options.record_trace) result.trace.start(plant.output_count(), plant.input_count(), samples);
@@ -150,16 +156,14 @@ LoopResult run_loop(Plant& plant, const Signal& reference, const std::vector<Dis
       return result;
     }
     const double r = reference_sampler(t);
-    InputVector command;
-    using Returned = std::decay_t<decltype(controller(r, plant.outputs(), t))>;
     if constexpr (std::is_convertible_v<Returned, double>) {
-      command = InputVector::Constant(1, controller(r, plant.outputs(), t));
+      command[0] = controller(r, plant.outputs(), t);
     } else {
       command = controller(r, plant.outputs(), t);
+      if (command.size() != plant.input_count())
+        throw std::invalid_argument("the controller returned " + std::to_string(command.size()) +
+                                    " inputs; the plant has " + std::to_string(plant.input_count()));
     }
-    if (command.size() != plant.input_count())
-      throw std::invalid_argument("the controller returned " + std::to_string(command.size()) +
-                                  " inputs; the plant has " + std::to_string(plant.input_count()));
     if (!detail::all_finite(command)) {
       Divergence divergence{DivergenceKind::kNonFiniteCommand, -1, std::numeric_limits<double>::quiet_NaN()};
       result.metrics = metrics.finish_diverged(divergence, detail::describe_command(command, plant.signature()));

@@ -84,14 +84,17 @@ class MetricsAccumulator {
   // Sample k (consecutive from 0): reference, tracked output, the commands given at it and
   // whether any constraint was violated there.
   void add(double reference, double output, const InputVector& command, bool violation) {
+    add(reference, output, command.data(), static_cast<int>(command.size()), violation);
+  }
+  void add(double reference, double output, const double* command, int inputs, bool violation) {
     const double t = static_cast<double>(samples_) * period_s_;
     const double e = reference - output, abs_e = std::abs(e);
     sum_abs_ += abs_e;
     sum_sq_ += e * e;
     sum_t_abs_ += t * abs_e;
     if (samples_ > 0)
-      for (int i = 0; i < command.size(); ++i) effort_ += std::abs(command[i] - previous_command_[i]);
-    previous_command_ = command;
+      for (int i = 0; i < inputs; ++i) effort_ += std::abs(command[i] - previous_command_[i]);
+    for (int i = 0; i < inputs; ++i) previous_command_[i] = command[i];
     if (violation) ++violations_;
     if (samples_ >= steady_state_start_) {
       steady_sum_ += e;
@@ -114,7 +117,7 @@ class MetricsAccumulator {
   long planned_, steady_state_start_;
   long samples_ = 0, violations_ = 0, steady_count_ = 0;
   double sum_abs_ = 0, sum_sq_ = 0, sum_t_abs_ = 0, effort_ = 0, steady_sum_ = 0;
-  InputVector previous_command_;
+  double previous_command_[kMaxInputs] = {};
 
   // Step response, from the first sample at or after the step time.
   bool have_start_ = false;

@@ -81,6 +81,12 @@ Plant::Plant(PlantSignature signature, const PlantOptions& options, double perio
   load_ = InputVector::Zero(inputs);
   observed_values_ = measured_values_ = y_;
   plain_actuators_ = !has_limits_ && !has_rate_limits_ && dead_time_periods_ == 0;
+  for (int i = 0; i < inputs; ++i) {
+    const ActuatorLimits& a = actuators_[static_cast<size_t>(i)];
+    input_min_[i] = a.min;
+    input_max_[i] = a.max;
+    max_change_[i] = a.rate_per_s * period_s;
+  }
   delay_line_.assign(static_cast<size_t>(dead_time_periods_), initial_input_);
 }
 
@@ -118,16 +124,12 @@ void Plant::actuate() {
     for (int i = 0; i < n; ++i) applied[i] = command_[i];
   }
   if (has_limits_) {
-    for (int i = 0; i < n; ++i) {
-      const ActuatorLimits& a = actuators_[static_cast<size_t>(i)];
-      // std::clamp keeps a NaN command NaN, so the run reports it as divergence.
-      applied[i] = std::clamp(applied[i], a.min, a.max);
-    }
+    // std::clamp keeps a NaN command NaN, so the run reports it as divergence.
+    for (int i = 0; i < n; ++i) applied[i] = std::clamp(applied[i], input_min_[i], input_max_[i]);
   }
   if (has_rate_limits_) {
     for (int i = 0; i < n; ++i) {
-      const double max_change = actuators_[static_cast<size_t>(i)].rate_per_s * period_s_;
-      applied[i] = previous_actuated_[i] + std::clamp(applied[i] - previous_actuated_[i], -max_change, max_change);
+      applied[i] = previous_actuated_[i] + std::clamp(applied[i] - previous_actuated_[i], -max_change_[i], max_change_[i]);
       previous_actuated_[i] = applied[i];
     }
   }
@@ -154,8 +156,10 @@ void Plant::sample(const OutputVector* output_disturbance) {
 Divergence Plant::check_divergence() const {
   // One sum first: any NaN or infinity makes it non-finite, so the common case is one test.
   double sum = 0.0;
-  for (int i = 0; i < state_.size(); ++i) sum += state_[i];
-  for (int i = 0; i < y_.size(); ++i) sum += y_[i];
+  const double* x = state_.data();
+  const double* y = y_.data();
+  for (int i = 0, n = static_cast<int>(state_.size()); i < n; ++i) sum += x[i];
+  for (int i = 0, n = static_cast<int>(y_.size()); i < n; ++i) sum += y[i];
   if (!std::isfinite(sum)) {
     for (int i = 0; i < state_.size(); ++i)
       if (!std::isfinite(state_[i])) return {DivergenceKind::kNonFiniteState, i, state_[i]};
@@ -163,8 +167,8 @@ Divergence Plant::check_divergence() const {
       if (!std::isfinite(y_[i])) return {DivergenceKind::kNonFiniteOutput, i, y_[i]};
   }
   for (const StateBound& b : bounds_) {
-    const double x = state_[b.state];
-    if (x < b.min || x > b.max) return {DivergenceKind::kStateBound, b.state, x};
+    const double value = state_[b.state];
+    if (value < b.min || value > b.max) return {DivergenceKind::kStateBound, b.state, value};
   }
   return {};
 }

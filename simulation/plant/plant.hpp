@@ -181,6 +181,7 @@ class Plant {
   std::vector<SensorModel> sensors_;
   std::vector<StateBound> bounds_;
   bool has_limits_ = false, has_rate_limits_ = false, has_sensor_model_ = false, plain_actuators_ = true;
+  double input_min_[kMaxInputs] = {}, input_max_[kMaxInputs] = {}, max_change_[kMaxInputs] = {};  // per step
   int dead_time_periods_ = 0;
   std::vector<InputVector> delay_line_;  // the last dead_time_periods commands, oldest at delay_head_
   int delay_head_ = 0;

@@ -81,6 +81,15 @@ StateSpacePlant::StateSpacePlant(const ContinuousStateSpace& model, PlantSignatu
   if (model.states() != state_count() || model.inputs() != input_count() || model.outputs() != output_count())
     throw std::invalid_argument("the signature's names do not match the model's sizes");
   has_feedthrough_ = !discrete_.D.isZero(0.0);
+  const int n = state_count(), m = input_count(), p = output_count();
+  for (int r = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) ad_[r][c] = discrete_.Ad(r, c);
+    for (int c = 0; c < m; ++c) bd_[r][c] = discrete_.Bd(r, c);
+  }
+  for (int r = 0; r < p; ++r) {
+    for (int c = 0; c < n; ++c) c_[r][c] = discrete_.C(r, c);
+    for (int c = 0; c < m; ++c) d_[r][c] = discrete_.D(r, c);
+  }
   do_reset(applied_inputs());
 }
 
@@ -90,26 +99,35 @@ StateSpacePlant::StateSpacePlant(const ContinuousStateSpace& model, PlantSignatu
 template <int kStates>
 void StateSpacePlant::compute_outputs(const InputVector& u) {
   const int n = kStates > 0 ? kStates : state_count(), p = output_count(), m = input_count();
+  const double* x = state_.data();
+  const double* input = u.data();
+  double* y = y_.data();
   for (int r = 0; r < p; ++r) {
     double sum = 0.0;
-    for (int c = 0; c < n; ++c) sum += discrete_.C(r, c) * state_[c];
+    for (int c = 0; c < n; ++c) sum += c_[r][c] * x[c];
     if (has_feedthrough_)
-      for (int c = 0; c < m; ++c) sum += discrete_.D(r, c) * u[c];
-    y_[r] = sum;
+      for (int c = 0; c < m; ++c) sum += d_[r][c] * input[c];
+    y[r] = sum;
   }
 }
 
 template <int kStates>
 void StateSpacePlant::advance(const InputVector& u) {
   const int n = kStates > 0 ? kStates : state_count(), m = input_count();
+  double* x = state_.data();
+  const double* input = u.data();
   double next[kMaxStates];
   for (int r = 0; r < n; ++r) {
     double sum = 0.0;
-    for (int c = 0; c < n; ++c) sum += discrete_.Ad(r, c) * state_[c];
-    for (int c = 0; c < m; ++c) sum += discrete_.Bd(r, c) * u[c];
+    for (int c = 0; c < n; ++c) sum += ad_[r][c] * x[c];
+    if (m == 1) {
+      sum += bd_[r][0] * input[0];
+    } else {
+      for (int c = 0; c < m; ++c) sum += bd_[r][c] * input[c];
+    }
     next[r] = sum;
   }
-  for (int r = 0; r < n; ++r) state_[r] = next[r];
+  for (int r = 0; r < n; ++r) x[r] = next[r];
   compute_outputs<kStates>(u);
 }
 

@@ -59,6 +59,10 @@ class StateSpacePlant final : public Plant {
   void compute_outputs(const InputVector& applied);
 
   DiscreteStateSpace discrete_;
+  // The same matrices row-major with a fixed stride, so an entry's address is a constant offset
+  // from its row's: what the unrolled kernels index.
+  double ad_[kMaxStates][kMaxStates] = {}, bd_[kMaxStates][kMaxInputs] = {};
+  double c_[kMaxOutputs][kMaxStates] = {}, d_[kMaxOutputs][kMaxInputs] = {};
   bool has_feedthrough_ = false;
 };
 
