@@ -26,7 +26,7 @@ std::string describe(const Divergence& divergence, const PlantSignature& signatu
       return "output " + name(signature.outputs, divergence.index) + " is " + format_number(divergence.value);
     case DivergenceKind::kStateBound:
       return "state " + name(signature.states, divergence.index) + " = " + format_number(divergence.value) +
-             " left its bound";
+             " left its bound [" + format_number(divergence.bound_min) + ", " + format_number(divergence.bound_max) + "]";
     case DivergenceKind::kNonFiniteCommand: return "the controller's command is " + format_number(divergence.value);
   }
   return "unknown";
@@ -168,7 +168,7 @@ Divergence Plant::check_divergence() const {
   }
   for (const StateBound& b : bounds_) {
     const double value = state_[b.state];
-    if (value < b.min || value > b.max) return {DivergenceKind::kStateBound, b.state, value};
+    if (value < b.min || value > b.max) return {DivergenceKind::kStateBound, b.state, value, b.min, b.max};
   }
   return {};
 }

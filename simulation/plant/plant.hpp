@@ -82,6 +82,7 @@ struct Divergence {
   DivergenceKind kind = DivergenceKind::kNone;
   int index = -1;       // the state or output
   double value = 0.0;   // its value
+  double bound_min = 0.0, bound_max = 0.0;  // the bound it left (kStateBound)
   explicit operator bool() const { return kind != DivergenceKind::kNone; }
 };
 

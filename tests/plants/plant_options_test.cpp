@@ -123,7 +123,7 @@ TEST(Divergence, StateBoundsAndNonFiniteValues) {
   const Divergence out = plant->check_divergence();
   EXPECT_EQ(out.kind, DivergenceKind::kStateBound);
   EXPECT_EQ(out.value, 1.5);
-  EXPECT_EQ(describe(out, plant->signature()), "state 'x1' = 1.5 left its bound");
+  EXPECT_EQ(describe(out, plant->signature()), "state 'x1' = 1.5 left its bound [-1, 1]");
   plant->reset(StateVector::Constant(1, 0.0));
   plant->set_input(0, std::numeric_limits<double>::quiet_NaN());
   plant->step();
