@@ -29,6 +29,13 @@
  *
  * @par Sign conventions
  * heading_error = wrap(robot heading - bearing to target) in (-pi, pi]; omega positive turns left (counterclockwise).
+ *
+ * @par MISRA C:2012
+ * This header and nv_flc.c have no finding on a mandatory or required rule under
+ * cppcheck's MISRA addon; flcgen's docs/misra.md records what remains, with its reason and what
+ * keeps it safe: rule 2.5 (advisory) for the macros below, API for the caller. Expand the _Q()
+ * macros with constant arguments only (static initialisers): their cast of a constant
+ * expression meets rule 10.8, though cppcheck flags it all the same (docs/misra.md).
  */
 #ifndef NV_FLC_H
 #define NV_FLC_H
@@ -43,20 +50,20 @@ extern "C" {
 #define NV_FLC_HEADING_ERROR_MIN_Q (-25736)
 #define NV_FLC_HEADING_ERROR_MAX_Q (25736)
 /** Code of a heading_error in rad, rounded to nearest; for constants and host code. */
-#define NV_FLC_HEADING_ERROR_Q(value) ((int16_t)((value) * 8192.0 + ((value) < 0 ? -0.5 : 0.5)))
+#define NV_FLC_HEADING_ERROR_Q(value) ((int16_t)(((value) * 8192.0) + (((value) < 0.0) ? -0.5 : 0.5)))
 #define NV_FLC_VELOCITY_FRACTION_BITS 14
 #define NV_FLC_VELOCITY_MIN_Q (0)
 #define NV_FLC_VELOCITY_MAX_Q (24576)
 /** Code of a velocity in m/s, rounded to nearest; for constants and host code. */
-#define NV_FLC_VELOCITY_Q(value) ((int16_t)((value) * 16384.0 + ((value) < 0 ? -0.5 : 0.5)))
+#define NV_FLC_VELOCITY_Q(value) ((int16_t)(((value) * 16384.0) + (((value) < 0.0) ? -0.5 : 0.5)))
 /** The control period the controller was tuned and simulated for: call the step at this rate. */
 #define NV_FLC_CONTROL_PERIOD_US 10000
 #define NV_FLC_OMEGA_FRACTION_BITS 12
 #define NV_FLC_WHEEL_FRACTION_BITS 10
 /** omega in rad/s from its code; for host code and logging. */
-#define NV_FLC_OMEGA_VALUE(q) ((q) / 4096.0)
+#define NV_FLC_OMEGA_VALUE(q) ((double)(q) / 4096.0)
 /** Wheel speed in rad/s from its code; for host code and logging. */
-#define NV_FLC_WHEEL_VALUE(q) ((q) / 1024.0)
+#define NV_FLC_WHEEL_VALUE(q) ((double)(q) / 1024.0)
 
 /** The controller's outputs. */
 typedef struct nv_flc_output {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 
@@ -21,6 +22,13 @@ std::string joined(const std::vector<T>& values, const char* suffix = "") {
   std::string out;
   for (size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + std::to_string(values[i]) + suffix;
   return out;
+}
+
+// A 32-bit constant as the C writes a bit pattern: 0x80004000.
+std::string hex_u32(unsigned long value) {
+  char text[16];
+  std::snprintf(text, sizeof text, "0x%08lX", value & 0xFFFFFFFFUL);
+  return text;
 }
 
 std::string scale_of(const QFormat& format) { return std::to_string(1L << format.fraction_bits); }
@@ -69,6 +77,11 @@ data template_data(const ResolvedModel& model, const Spec& spec) {
     x.set("scale", scale_of(axis.format));
     x.set("resolution", format_number(q_resolution(axis.format)));
     x.set("min_code", std::to_string(axis.min_code));
+    // x - min_code as the C writes it: no "- (0)" (dead code, MISRA rule 2.2) and no "- (-n)".
+    x.set("from_min", axis.min_code == 0 ? std::string("x")
+                      : axis.min_code < 0 ? "x + " + std::to_string(-static_cast<long>(axis.min_code))
+                                          : "x - " + std::to_string(axis.min_code));
+    x.set("code_span", std::to_string(static_cast<long>(axis.max_code) - axis.min_code));
     x.set("max_code", std::to_string(axis.max_code));
     x.set("min_value", format_fixed(from_code(axis.min_code, axis.format), 4));
     x.set("max_value", format_fixed(from_code(axis.max_code, axis.format), 4));
@@ -88,6 +101,7 @@ data template_data(const ResolvedModel& model, const Spec& spec) {
     x.set("knots", knots);
     x.set("knot_codes", joined(axis.knots));
     x.set("fraction_bits", std::to_string(axis.fraction_bits));
+    x.set("fraction_one", std::to_string(1L << axis.fraction_bits));
     if (axis.uniform) {
       x.set("cell_shift", std::to_string(axis.cell_shift));
       x.set("cell_mask", std::to_string((1 << axis.cell_shift) - 1));
@@ -96,6 +110,7 @@ data template_data(const ResolvedModel& model, const Spec& spec) {
       x.set("reciprocal_shift", std::to_string(axis.reciprocal_shift));
       x.set("fraction_shift", std::to_string(axis.reciprocal_shift - axis.fraction_bits));
       x.set("fraction_round_shift", std::to_string(axis.reciprocal_shift - axis.fraction_bits - 1));
+      x.set("fraction_round", std::to_string(1UL << (axis.reciprocal_shift - axis.fraction_bits - 1)));
       list reciprocals;
       for (size_t k = 0; k < axis.reciprocals.size(); ++k) {
         data r;
@@ -124,12 +139,22 @@ data template_data(const ResolvedModel& model, const Spec& spec) {
   d.set("axes", axes);
   d.set("first_axis_name", model.axes.front().name);
   d.set("last_axis_name", model.axes.back().name);
-  if (n >= 2) d.set("stride0", std::to_string(model.axes[0].stride));
-  if (n >= 3) d.set("stride1", std::to_string(model.axes[1].stride));
+  // The corners of the cell as offsets from its first entry: z<i><j><k> steps the axes whose
+  // digit is 1 (the last digit steps the last axis).
+  for (int corner = 0; corner < (1 << n); ++corner) {
+    long offset = 0;
+    std::string name = "z";
+    for (size_t a = 0; a < n; ++a) {
+      const bool step = ((corner >> (n - 1 - a)) & 1) != 0;
+      name += step ? "1" : "0";
+      if (step) offset += model.axes[a].stride;
+    }
+    d.set(name, std::to_string(offset));
+  }
   std::string base;
   for (size_t a = 0; a < n; ++a) {
     const std::string term = model.axes[a].stride == 1 ? "c" + std::to_string(a)
-                                                       : "c" + std::to_string(a) + " * " + std::to_string(model.axes[a].stride);
+                                                       : "(c" + std::to_string(a) + " * " + std::to_string(model.axes[a].stride) + ")";
     base += (a ? " + " : "") + term;
   }
   d.set("base_index", base);
@@ -157,7 +182,9 @@ data template_data(const ResolvedModel& model, const Spec& spec) {
   d.set("velocity_gain", std::to_string(k.velocity_gain));
   d.set("omega_gain", std::to_string(k.omega_gain));
   d.set("gain_shift", std::to_string(k.gain_shift));
-  d.set("gain_half", std::to_string(1L << (k.gain_shift - 1)));
+  d.set("gain_shift_minus_one", std::to_string(k.gain_shift - 1));
+  d.set("wheel_bias", hex_u32((1UL << 31) + (1UL << (k.gain_shift - 1))));
+  d.set("omega_gain_operand", k.omega_gain < 0 ? "(" + std::to_string(k.omega_gain) + ")" : std::to_string(k.omega_gain));
   d.set("wheel_limit_code", std::to_string(k.wheel_limit_code));
   d.set("wheel_limit_value", format_fixed(from_code(k.wheel_limit_code, k.wheel_format), 4));
   d.set("wheel_format", k.wheel_format.name());
