@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -34,6 +35,31 @@ const std::string kTunedSpec = "tuning/nguyen_vu_2021.tuned.yaml";
 const std::vector<std::string> kArmFlags = {"-mcpu=cortex-m4", "-mthumb", "-mfpu=fpv4-sp-d16", "-mfloat-abi=hard",
                                             "-O2", "-std=c99", "-Wall", "-Wextra", "-Wconversion", "-Werror",
                                             "-pedantic"};
+
+// The strictest set the generated C is held to, on every compiler below: strict_c_flags() (C99,
+// -pedantic, -Wall -Wextra -Wconversion -Wsign-conversion -Wshadow -Wstrict-prototypes
+// -Wmissing-prototypes -Wcast-qual -Werror) at -O2.
+std::vector<std::string> strictest_flags() {
+  std::vector<std::string> flags = strict_c_flags();
+  flags.push_back("-O2");
+  return flags;
+}
+
+// Clang for the Cortex-M4F, with newlib's headers from the arm-none-eabi-gcc installation.
+std::vector<std::string> clang_cortex_m4_command() {
+  const verify::CommandResult libc = verify::run_command({"arm-none-eabi-gcc", "-print-file-name=libc.a"});
+  const std::filesystem::path newlib_lib = std::filesystem::path(libc.output.substr(0, libc.output.find('\n'))).parent_path();
+  return {"clang", "--target=thumbv7em-none-eabihf", "-mcpu=cortex-m4", "-mfpu=fpv4-sp-d16", "-mfloat-abi=hard",
+          "-isystem", (newlib_lib.parent_path() / "include").string()};
+}
+
+// The C compilers the generated C must satisfy warning-free: GCC and Clang on the host, GCC and
+// Clang for the Cortex-M4F.
+std::vector<std::vector<std::string>> strict_compilers() {
+  std::vector<std::string> arm_gcc = {"arm-none-eabi-gcc"};
+  arm_gcc.insert(arm_gcc.end(), kArmFlags.begin(), kArmFlags.begin() + 4);
+  return {{"gcc"}, {"clang"}, arm_gcc, clang_cortex_m4_command()};
+}
 
 struct Generated {
   Spec spec;
@@ -67,16 +93,14 @@ TEST_P(GeneratedSources, CompileWarningFreeOnHostAndCortexM4) {
   const Generated g = generate(GetParam());
   const TempDir dir;
   write_all(g, dir);
-  std::vector<std::string> host_flags = strict_c_flags();
-  host_flags.push_back("-O2");
-  const verify::CommandResult host = compile("cc", host_flags, dir, g.model.prefix + "_flc.c", "host.o");
-  EXPECT_EQ(host.exit_status, 0) << host.output;
-  EXPECT_EQ(host.output, "");
-  std::vector<std::string> arm_flags = kArmFlags;
-  arm_flags.insert(arm_flags.end(), {"-Wsign-conversion", "-Wshadow", "-Wstrict-prototypes", "-Wmissing-prototypes"});
-  const verify::CommandResult arm = compile("arm-none-eabi-gcc", arm_flags, dir, g.model.prefix + "_flc.c", "arm.o");
-  EXPECT_EQ(arm.exit_status, 0) << arm.output;
-  EXPECT_EQ(arm.output, "");
+  for (const std::vector<std::string>& compiler : strict_compilers()) {
+    std::vector<std::string> flags(compiler.begin() + 1, compiler.end());
+    const std::vector<std::string> strict = strictest_flags();
+    flags.insert(flags.end(), strict.begin(), strict.end());
+    const verify::CommandResult result = compile(compiler.front(), flags, dir, g.model.prefix + "_flc.c", "strict.o");
+    EXPECT_EQ(result.exit_status, 0) << result.command << "\n" << result.output;
+    EXPECT_EQ(result.output, "") << result.command;
+  }
   // The host model header compiles on its own, warning-free.
   dir.write("model_only.cpp", "#include \"" + g.model.prefix + "_flc_model.hpp\"\nint main() { return 0; }\n");
   const verify::CommandResult model = verify::run_command({"c++", "-std=c++17", "-Wall", "-Wextra", "-Wpedantic", "-Wconversion", "-Werror", "model_only.cpp",
@@ -141,7 +165,32 @@ TEST_P(GeneratedSources, AreByteIdenticalRunToRun) {
 
 INSTANTIATE_TEST_SUITE_P(Specs, GeneratedSources,
                          ::testing::Values(kPaperSpec, kTunedSpec, "specs/examples/three_input_cross_track.yaml",
-                                           "specs/examples/mamdani_heading.yaml"));
+                                           "specs/examples/mamdani_heading.yaml", "tests/fpga/specs/one_input_knots.yaml",
+                                           "tests/fpga/specs/one_input_uniform.yaml", "tests/fpga/specs/two_input_uniform.yaml"));
+
+// verify's float baseline, held to the same flags (and -Wdouble-promotion, as verify builds it):
+// triangles, trapezoids, shoulders, product and min AND, 1 to 3 inputs.
+class FloatBaselineSources : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(FloatBaselineSources, CompileWarningFreeOnHostAndCortexM4) {
+  const Spec spec = load_spec(GetParam());
+  const TempDir dir;
+  for (const GeneratedFile& file : emit_float_baseline(spec, "0")) dir.write(file.name, file.contents);
+  for (const std::vector<std::string>& compiler : strict_compilers()) {
+    std::vector<std::string> flags(compiler.begin() + 1, compiler.end());
+    const std::vector<std::string> strict = strictest_flags();
+    flags.insert(flags.end(), strict.begin(), strict.end());
+    flags.push_back("-Wdouble-promotion");
+    const verify::CommandResult result = compile(compiler.front(), flags, dir, spec.prefix + "_flc_float.c", "float.o");
+    EXPECT_EQ(result.exit_status, 0) << result.command << "\n" << result.output;
+    EXPECT_EQ(result.output, "") << result.command;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Specs, FloatBaselineSources,
+                         ::testing::Values(kPaperSpec, "specs/examples/three_input_cross_track.yaml",
+                                           "specs/examples/min_and_trapezoids.yaml", "specs/examples/shoulders_rule_list.yaml",
+                                           "tests/fpga/specs/one_input_knots.yaml"));
 
 TEST(CommittedSources, RegenerateByteForByte) {
   const Generated g = generate(kTunedSpec);
