@@ -26,7 +26,8 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE MinSizeRel CACHE STRING "Build type" FORCE)
 endif()
 # -Werror comes from -DCMAKE_COMPILE_WARNING_AS_ERROR=ON (the tests set it).
-add_compile_options(-Wall -Wextra -Wconversion -pedantic)
+add_compile_options(-Wall -Wextra -Wconversion -Wsign-conversion -Wcast-qual -Wshadow -Wstrict-prototypes
+                    -Wmissing-prototypes -pedantic)
 
 # The controller: a static library of the generated nv_flc.c, with nv_flc.h on its include path.
 flcgen_add_controller(flc_controller "${FLC_SPEC}")

@@ -12,7 +12,7 @@ MEMORY
 
 /* The stack grows down from the top of SRAM; the link fails when .data, .bss, the heap and the
  * minimum stack do not fit together. */
-_estack = ORIGIN(RAM) + LENGTH(RAM);
+link_stack_top = ORIGIN(RAM) + LENGTH(RAM);
 _min_heap_size = 0x0;
 _min_stack_size = 0x1000;
 
@@ -79,28 +79,28 @@ SECTIONS
   } >FLASH
 
   /* Initialised data: stored in flash, copied to SRAM by Reset_Handler. */
-  _sidata = LOADADDR(.data);
+  link_data_load_start = LOADADDR(.data);
   .data :
   {
     . = ALIGN(4);
-    _sdata = .;
+    link_data_start = .;
     *(.data)
     *(.data*)
     . = ALIGN(4);
-    _edata = .;
+    link_data_end = .;
   } >RAM AT> FLASH
 
   .bss :
   {
     . = ALIGN(4);
-    _sbss = .;
-    __bss_start__ = _sbss;
+    link_bss_start = .;
+    __bss_start__ = link_bss_start;
     *(.bss)
     *(.bss*)
     *(COMMON)
     . = ALIGN(4);
-    _ebss = .;
-    __bss_end__ = _ebss;
+    link_bss_end = .;
+    __bss_end__ = link_bss_end;
   } >RAM
 
   ._user_heap_stack (NOLOAD) :

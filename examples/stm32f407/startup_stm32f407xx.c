@@ -5,9 +5,14 @@
 
 #include "stm32f407_regs.h"
 
-/* Linker script symbols (STM32F407VE_FLASH.ld). */
-extern uint32_t _estack[];
-extern uint32_t _sidata[], _sdata[], _edata[], _sbss[], _ebss[];
+/* Linker script symbols (STM32F407VE_FLASH.ld); only their addresses mean anything. CubeMX
+ * calls them _estack, _sidata, ..., names C reserves for the implementation. */
+extern uint32_t link_stack_top[];
+extern uint32_t link_data_load_start[];
+extern uint32_t link_data_start[];
+extern uint32_t link_data_end[];
+extern uint32_t link_bss_start[];
+extern uint32_t link_bss_end[];
 
 int main(void);
 void Reset_Handler(void);
@@ -114,8 +119,9 @@ typedef struct {
   vector_t handlers[15 + 82];
 } vector_table_t;
 
+extern const vector_table_t vector_table;
 __attribute__((section(".isr_vector"), used)) const vector_table_t vector_table = {
-  _estack,
+  link_stack_top,
   {
     /* Cortex-M4 exceptions 1 to 15 */
     Reset_Handler,
@@ -226,12 +232,15 @@ void Reset_Handler(void)
   SCB_CPACR |= SCB_CPACR_CP10_CP11_FULL;
   __asm__ volatile("dsb\n\tisb" ::: "memory");
 
-  const uint32_t *source = _sidata;
-  for (uint32_t *destination = _sdata; destination < _edata; ++destination, ++source) {
-    *destination = *source;
+  /* Sizes from the addresses the linker script placed: the sections are distinct objects as
+   * far as C is concerned, so their pointers are not compared. */
+  const uint32_t data_words = ((uint32_t)link_data_end - (uint32_t)link_data_start) / 4u;
+  const uint32_t bss_words = ((uint32_t)link_bss_end - (uint32_t)link_bss_start) / 4u;
+  for (uint32_t i = 0u; i < data_words; ++i) {
+    link_data_start[i] = link_data_load_start[i];
   }
-  for (uint32_t *destination = _sbss; destination < _ebss; ++destination) {
-    *destination = 0u;
+  for (uint32_t i = 0u; i < bss_words; ++i) {
+    link_bss_start[i] = 0u;
   }
   (void)main();
   for (;;) {

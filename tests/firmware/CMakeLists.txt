@@ -2,7 +2,8 @@
 # host project built with flcgen_add_controller, and regeneration when the spec or flcgen
 # changes. Each nested project gets a fresh configuration (--fresh) in this binary folder with
 # the generator of the main build; -Werror comes from CMAKE_COMPILE_WARNING_AS_ERROR, the other
-# warnings (-Wall -Wextra -Wconversion -pedantic, C99) from the projects themselves.
+# warnings (-Wall -Wextra -Wconversion -Wsign-conversion -Wcast-qual -Wshadow, prototypes,
+# -pedantic, C99) from the projects themselves.
 set(example_build "${CMAKE_CURRENT_BINARY_DIR}/stm32f407")
 set(host_build "${CMAKE_CURRENT_BINARY_DIR}/host")
 set(nested_args -G "${CMAKE_GENERATOR}" "-DCMAKE_MAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}"
@@ -46,6 +47,26 @@ set_tests_properties(firmware_host_build PROPERTIES FIXTURES_REQUIRED firmware_h
                      FIXTURES_SETUP firmware_host_built)
 set_tests_properties(firmware_host_step PROPERTIES FIXTURES_REQUIRED firmware_host_built
                      PASS_REGULAR_EXPRESSION "all [0-9]+ checks passed" FAIL_REGULAR_EXPRESSION "FAIL")
+
+# (c') The same host project with Clang, so the controller and the sketch's flags are held on both
+# compilers (the main build's compiler is GCC on Debian).
+find_program(FLCGEN_CLANG clang DOC "Clang, for the host project's second build")
+set(host_clang_build "${CMAKE_CURRENT_BINARY_DIR}/host_clang")
+add_test(NAME firmware_host_clang_configure
+         COMMAND "${CMAKE_COMMAND}" --fresh -S "${CMAKE_CURRENT_SOURCE_DIR}/host_project" -B "${host_clang_build}"
+                 "-DCMAKE_C_COMPILER=${FLCGEN_CLANG}" ${nested_args})
+add_test(NAME firmware_host_clang_build COMMAND "${CMAKE_COMMAND}" --build "${host_clang_build}")
+add_test(NAME firmware_host_clang_step COMMAND "${CMAKE_COMMAND}" -E chdir "${host_clang_build}" "${host_clang_build}/flc_host_check")
+set_tests_properties(firmware_host_clang_configure PROPERTIES FIXTURES_SETUP firmware_host_clang_configured)
+set_tests_properties(firmware_host_clang_build PROPERTIES FIXTURES_REQUIRED firmware_host_clang_configured
+                     FIXTURES_SETUP firmware_host_clang_built TIMEOUT 300)
+set_tests_properties(firmware_host_clang_step PROPERTIES FIXTURES_REQUIRED firmware_host_clang_built
+                     PASS_REGULAR_EXPRESSION "all [0-9]+ checks passed" FAIL_REGULAR_EXPRESSION "FAIL")
+if(NOT FLCGEN_CLANG)
+  message(STATUS "clang not found: the host project's Clang build is disabled")
+  set_tests_properties(firmware_host_clang_configure firmware_host_clang_build firmware_host_clang_step
+                       PROPERTIES DISABLED TRUE)
+endif()
 
 # (d) Regeneration on a copy of the spec and of flcgen.
 add_test(NAME firmware_regeneration

@@ -173,7 +173,8 @@ if(CHECK STREQUAL "symbols")
 
   # How nv_flc.c was really compiled.
   controller_compile_command(controller_command)
-  foreach(flag -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -std=c99 -pedantic -Wall -Wextra -Wconversion -Werror)
+  foreach(flag -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -std=c99 -pedantic -Wall -Wextra -Wconversion
+               -Wsign-conversion -Wcast-qual -Wshadow -Werror)
     string(FIND " ${controller_command} " " ${flag} " at)
     if(at LESS 0)
       fail("nv_flc.c was compiled without ${flag}: ${controller_command}")

@@ -13,7 +13,8 @@ set(FLC_SPEC "../../../specs/nguyen_vu_2021.yaml" CACHE STRING
 set(CMAKE_C_STANDARD 99)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
-add_compile_options(-Wall -Wextra -Wconversion -pedantic)
+add_compile_options(-Wall -Wextra -Wconversion -Wsign-conversion -Wcast-qual -Wshadow -Wstrict-prototypes
+                    -Wmissing-prototypes -pedantic)
 
 # An existing executable, extended with the generated nv_flc.c.
 add_executable(flc_host_check flc_host_check.c)
