@@ -9,7 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libfuzzylite-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi
   qemu-system-arm libunicorn-dev
-  nlohmann-json3-dev libssl-dev gnuplot-nox cppcheck
+  nlohmann-json3-dev libssl-dev gnuplot-nox cppcheck python3 clang
   octave octave-fuzzy-logic-toolkit
   verilator iverilog yosys nextpnr-ice40 fpga-icestorm
 )

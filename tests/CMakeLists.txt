@@ -16,7 +16,7 @@ function(flcgen_add_test name)
 endfunction()
 
 include(GoogleTest)
-foreach(area unit spec_errors oracle interop simulator cli codegen tuning target firmware fpga)
+foreach(area unit spec_errors oracle interop simulator cli codegen tuning target firmware fpga misra)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
