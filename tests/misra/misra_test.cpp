@@ -165,7 +165,7 @@ TEST(MisraGeneratedCoverage, SpecsCoverEveryShapeOfTheCBackend) {
     ASSERT_TRUE(std::count(specs.begin(), specs.end(), path)) << path << " is no longer among the specs MisraGenerated checks";
     const Spec spec = load_spec(path);
     EXPECT_EQ(float_baseline_unsupported(spec), "") << path;
-    float_min = float_min || (spec.inference.and_operator == AndOperator::kMin && spec.inputs.size() > 1);
+    float_min = float_min || (spec.blocks.front().conjunction == TNorm::kMinimum && spec.inputs.size() > 1);
     if (path == representatives.back()) continue;
     const ResolvedModel model = resolve_fixed_point(spec, "0");
     inputs.insert(model.axes.size());

@@ -23,9 +23,9 @@ TEST(DifferentialDrive, ReproducesTheIdealSimulatorBitForBit) {
   ASSERT_GT(trace.size(), 9000u);
 
   DifferentialDriveModel model;
-  model.wheel_radius_m = spec.robot.wheel_radius_m;
-  model.track_width_m = spec.robot.track_width_m;
-  const double limit = spec.robot.wheel_speed_limit_radps;
+  model.wheel_radius_m = spec.robot->wheel_radius_m;
+  model.track_width_m = spec.robot->track_width_m;
+  const double limit = spec.robot->wheel_speed_limit_radps;
   PlantOptions plant_options;
   plant_options.actuators = {{-limit, limit}, {-limit, limit}};
   const Eigen::Vector3d start = trace.front().pose;
