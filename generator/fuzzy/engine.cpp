@@ -367,10 +367,10 @@ void Engine::run(const double* x, double* result, EngineState* state, Pass& pass
   const auto proposition_degree = [&](const Proposition& p) {
     if (p.on_output) {
       if (!c.outputs[static_cast<size_t>(p.variable)].variable.enabled) return 0.0;
-      return hedged_degree(p.hedges, [&] { return pass.outputs[static_cast<size_t>(p.variable)].term_degree[static_cast<size_t>(p.term)]; }, tol);
+      return hedged_degree(p.hedges, [&] { return pass.outputs[static_cast<size_t>(p.variable)].term_degree[static_cast<size_t>(p.term)]; }, tol, c.semantics);
     }
     if (!inputs_[static_cast<size_t>(p.variable)].enabled) return 0.0;
-    return hedged_degree(p.hedges, [&] { return pass.degree[static_cast<size_t>(p.variable)][static_cast<size_t>(p.term)]; }, tol);
+    return hedged_degree(p.hedges, [&] { return pass.degree[static_cast<size_t>(p.variable)][static_cast<size_t>(p.term)]; }, tol, c.semantics);
   };
   const auto activation_degree = [&](const Rule& rule, const RuleBlock& block) {
     pass.stack.clear();
@@ -391,12 +391,28 @@ void Engine::run(const double* x, double* result, EngineState* state, Pass& pass
   // fuzzylite's Rule::trigger: an enabled rule whose degree exceeds 0 adds its conclusions. MATLAB
   // weighs every rule by its degree, a negative one too (a dsigmf below 0).
   const bool matlab = c.semantics == Semantics::kMatlab;
+  // A conclusion's hedges: fuzzylite modifies the activation degree with them, from one conclusion
+  // to the next (Consequent::modify hedges the same variable each time round). The Octave toolkit
+  // (MATLAB has no hedges) raises a Sugeno rule's degree to 1/power and a Mamdani set to the power.
   const auto trigger = [&](const Rule& rule, const RuleBlock& block, double degree) {
     if (!rule.enabled || !(matlab ? degree != 0.0 : tol.gt(degree, 0.0))) return;
+    const double rule_degree = degree;
     for (const Conclusion& conclusion : rule.conclusions) {
       const Compiled::Output& output = c.outputs[static_cast<size_t>(conclusion.output)];
       if (!output.variable.enabled) continue;
-      for (size_t k = conclusion.hedges.size(); k-- > 0;) degree = apply_hedge(conclusion.hedges[k], degree, tol);
+      const bool shape_hedges = matlab && output.variable.kind == OutputKind::kMamdani && !conclusion.hedges.empty();
+      if (!matlab) {
+        for (size_t k = conclusion.hedges.size(); k-- > 0;) degree = apply_hedge(conclusion.hedges[k], degree, tol);
+      } else {
+        degree = rule_degree;
+        if (!shape_hedges)
+          for (size_t k = conclusion.hedges.size(); k-- > 0;) {
+            const Hedge hedge = conclusion.hedges[k];
+            degree = hedge == Hedge::kNot ? 1.0 - degree
+                   : hedge == Hedge::kAny ? 1.0
+                                          : std::pow(degree, 1.0 / matlab_hedge_power(hedge));
+          }
+      }
       Pass::Output& out = pass.outputs[static_cast<size_t>(conclusion.output)];
       out.fired = true;
       double& accumulated = out.term_degree[static_cast<size_t>(conclusion.term)];
@@ -410,7 +426,10 @@ void Engine::run(const double* x, double* result, EngineState* state, Pass& pass
       const double* mu = &output.set_samples[static_cast<size_t>(conclusion.term) * samples];
       const SNorm aggregation = output.variable.aggregation.value_or(SNorm::kUnboundedSum);
       for (size_t j = 0; j < samples; ++j) {
-        const double set = conclusion.complement ? 1.0 - mu[j] : mu[j];
+        double set = mu[j];
+        if (shape_hedges)
+          for (size_t k = conclusion.hedges.size(); k-- > 0;) set = apply_hedge(conclusion.hedges[k], set, tol, Semantics::kMatlab);
+        if (conclusion.complement) set = 1.0 - set;
         out.aggregate[j] = apply_snorm(aggregation, out.aggregate[j], apply_tnorm(block.implication, set, degree, tol), tol);
       }
     }

@@ -13,6 +13,12 @@
 //                                             unbounded_sum      a + b
 //   Hedges: not 1 - x; very x^2; somewhat sqrt(x); extremely 2x^2 (x <= 1/2), 1 - 2(1 - x)^2;
 //           seldom sqrt(x / 2) (x <= 1/2), 1 - sqrt((1 - x) / 2); any: 1 whatever the term.
+//   MATLAB semantics: a .fis writes a hedge as the fraction of a rule's term index (.01 .05 .2 .3
+//   .99); MATLAB itself has no hedges, and the Octave toolkit, the one MATLAB-format tool that
+//   reads them, raises the degree to the power ten times the fraction: seldom x^0.1, somewhat
+//   x^0.5, very x^2, extremely x^3 (fuzzylite reads the same codes as its own hedges). `any` (.99)
+//   is fuzzylite's code, which no MATLAB-format tool writes: it keeps fuzzylite's meaning, 1
+//   whatever the term, under both semantics (the toolkit's formula would give x^9.9).
 // min and max skip a NaN operand, as fuzzylite's Op::min and Op::max do; the engine deals with NaN
 // inputs before any operator sees them.
 #pragma once
@@ -77,7 +83,27 @@ inline double apply_snorm(SNorm op, double a, double b, const Tolerance& tol) {
   return 0.0;
 }
 
-inline double apply_hedge(Hedge hedge, double x, const Tolerance& tol) {
+// The Octave toolkit's power for a hedge in a .fis rule (10 x the index's fraction); 0 for not
+// and any, which are no powers.
+inline double matlab_hedge_power(Hedge hedge) {
+  switch (hedge) {
+    case Hedge::kNot: return 0.0;
+    case Hedge::kSeldom: return 0.1;
+    case Hedge::kSomewhat: return 0.5;
+    case Hedge::kVery: return 2.0;
+    case Hedge::kExtremely: return 3.0;
+    case Hedge::kAny: return 0.0;
+  }
+  return 1.0;
+}
+
+inline double apply_hedge(Hedge hedge, double x, const Tolerance& tol, Semantics semantics = Semantics::kFuzzylite) {
+  if (semantics == Semantics::kMatlab) {
+    if (hedge == Hedge::kNot) return 1.0 - x;
+    if (hedge == Hedge::kAny) return 1.0;
+    const double power = matlab_hedge_power(hedge);
+    return power == 2.0 ? x * x : std::pow(x, power);
+  }
   switch (hedge) {
     case Hedge::kNot: return 1.0 - x;
     case Hedge::kSeldom: return tol.le(x, 0.5) ? std::sqrt(0.5 * x) : (1.0 - std::sqrt(0.5 * (1.0 - x)));
@@ -92,7 +118,8 @@ inline double apply_hedge(Hedge hedge, double x, const Tolerance& tol) {
 // A degree through a proposition's hedges, the last one (next to the term) first. With `any` as
 // the last hedge the term is not looked at: the degree is 1 through the other hedges.
 template <class Degree>
-double hedged_degree(const std::vector<Hedge>& hedges, Degree&& term_degree, const Tolerance& tol) {
+double hedged_degree(const std::vector<Hedge>& hedges, Degree&& term_degree, const Tolerance& tol,
+                     Semantics semantics = Semantics::kFuzzylite) {
   size_t k = hedges.size();
   double degree;
   if (k > 0 && hedges[k - 1] == Hedge::kAny) {
@@ -101,7 +128,7 @@ double hedged_degree(const std::vector<Hedge>& hedges, Degree&& term_degree, con
   } else {
     degree = term_degree();
   }
-  while (k-- > 0) degree = apply_hedge(hedges[k], degree, tol);
+  while (k-- > 0) degree = apply_hedge(hedges[k], degree, tol, semantics);
   return degree;
 }
 

@@ -657,7 +657,6 @@ class FisReader {
       cursor_.fail(token, what + " " + token.text + " is out of range; expected a term index from 0 to " +
                               std::to_string(term_count));
     result.term = whole == 0 ? Rule::kAnyTerm : static_cast<int>(whole) - 1;
-    if (result.any) result.term = Rule::kAnyTerm;
     return result;
   }
 
@@ -681,7 +680,9 @@ class FisReader {
       for (size_t i = 0; i < spec.inputs.size(); ++i) {
         const IndexedTerm t = indexed(draft.antecedent[i], spec.inputs[i].terms.size(),
                                       "antecedent of input '" + spec.inputs[i].name + "'");
+        // Index 0 tests nothing; 0.99 is fuzzylite's `any`, true whatever the input (fuzzy/norms.hpp).
         if (t.term == Rule::kAnyTerm && !t.any) continue;
+        if (!t.hedges.empty() || t.any) note_hedge(spec, draft.antecedent[i].token);
         Proposition p;
         p.variable = static_cast<int>(i);
         p.term = t.term == Rule::kAnyTerm ? 0 : t.term;
@@ -719,6 +720,7 @@ class FisReader {
         c.term = t.term;
         c.where = cursor_.where(draft.consequent[o].token);
         c.hedges = t.hedges;
+        if (!t.hedges.empty()) note_hedge(spec, draft.consequent[o].token);
         // MATLAB's NOT of a Mamdani consequent is the complement of the set; of a Sugeno one, 1 - the
         // rule's degree (as fuzzylite's not).
         if (t.negated) {
@@ -742,6 +744,17 @@ class FisReader {
     spec.import_notes.insert(spec.import_notes.end(), notes_.begin(), notes_.end());
   }
 
+  // Once a file: how a hedge in a term index reads (fuzzy/norms.hpp).
+  void note_hedge(const Spec& spec, const Token& token) {
+    if (hedge_noted_ || spec.semantics != Semantics::kMatlab) return;
+    hedge_noted_ = true;
+    notes_.push_back({cursor_.where(token),
+                      "hedge " + token.text + ": MATLAB has no hedges; read as the Octave toolkit does, the degree "
+                      "to the power 10 x the fraction (x^1/power for a Sugeno consequent); fuzzylite reads .01, .3, "
+                      "as its seldom, extremely; .99 is fuzzylite's any under both readings"});
+  }
+
+  bool hedge_noted_ = false;
   std::vector<std::string> lines_;
   TokenCursor cursor_;
   bool system_seen_ = false, rules_seen_ = false;

@@ -209,7 +209,8 @@ Spec as_fuzzylite_reads_it(const Spec& matlab, fl::Engine& theirs) {
 TEST(FuzzyliteExamples, FisEqualsFuzzyliteWhereTheirReadingsAgree) {
   REQUIRE_EXAMPLES();
   int files = 0;
-  long compared = 0, no_rule = 0, sampling = 0, hybrid = 0, tolerance = 0;
+  long compared = 0, no_rule = 0, sampling = 0, hybrid = 0, tolerance = 0, hedged = 0;
+  int hedged_files = 0;
   for (const std::string& path : example_files(".fis")) {
     SCOPED_TRACE(short_name(path));
     const Spec spec = interop::import_file(path);
@@ -225,6 +226,15 @@ TEST(FuzzyliteExamples, FisEqualsFuzzyliteWhereTheirReadingsAgree) {
     for (size_t o = 0; o < spec.outputs.size(); ++o)
       hybrid_sugeno[o] = spec.outputs[o].kind == OutputKind::kSugeno &&
                          dynamic_cast<const fl::IntegralDefuzzifier*>(theirs->getOutputVariable(o)->getDefuzzifier());
+    // A power hedge (.01 .05 .2 .3) reads as the Octave toolkit's power under MATLAB's semantics.
+    const auto power = [](Hedge h) { return h != Hedge::kNot && h != Hedge::kAny; };
+    bool powers = false;
+    for (const Rule& rule : spec.rules) {
+      for (const Proposition& p : rule.antecedent.propositions)
+        powers = powers || std::any_of(p.hedges.begin(), p.hedges.end(), power);
+      for (const Conclusion& c : rule.conclusions) powers = powers || std::any_of(c.hedges.begin(), c.hedges.end(), power);
+    }
+    hedged_files += powers && spec.semantics == Semantics::kMatlab;
     std::vector<double> m(spec.outputs.size()), f(spec.outputs.size());
     for (const std::vector<double>& x : grid(spec)) {
       matlab.evaluate(x.data(), m.data(), &matlab_state);
@@ -245,6 +255,8 @@ TEST(FuzzyliteExamples, FisEqualsFuzzyliteWhereTheirReadingsAgree) {
         // Mamdani defuzzifier's samples and rule.
         if (fl_value != fl_value) {
           ++no_rule;  // (or an output whose formula reads one that fired no rule)
+        } else if (powers && spec.semantics == Semantics::kMatlab) {
+          ++hedged;
         } else if (spec.outputs[o].kind == OutputKind::kMamdani) {
           ++sampling;
         } else {
@@ -257,12 +269,14 @@ TEST(FuzzyliteExamples, FisEqualsFuzzyliteWhereTheirReadingsAgree) {
     ++files;
   }
   EXPECT_EQ(files, 29);
+  EXPECT_EQ(hedged_files, 4);  // sugeno_tip_calculator and investment_portfolio, in octave/ and original/
   std::printf("%ld values: %ld differ where no rule fires (MATLAB: the middle of the range; fuzzylite: NaN), %ld "
               "by MATLAB's 101 samples and defuzzifiers, %ld on the Sugeno outputs of hybrid systems (fuzzylite: "
               "the one DefuzzMethod for every output), %ld by at most 1e-5 where fuzzylite's tolerance (1e-6) "
-              "snaps a degree that MATLAB compares exactly\n",
-              compared, no_rule, sampling, hybrid, tolerance);
-  RecordProperty("differences", std::to_string(no_rule + sampling + hybrid + tolerance));
+              "snaps a degree that MATLAB compares exactly, %ld in %d files whose hedges read as the Octave "
+              "toolkit's powers\n",
+              compared, no_rule, sampling, hybrid, tolerance, hedged, hedged_files);
+  RecordProperty("differences", std::to_string(no_rule + sampling + hybrid + tolerance + hedged));
 }
 
 // The controller each spec evaluates to, on its grid (stateless: the points are independent).
