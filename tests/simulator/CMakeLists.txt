@@ -1,1 +1,2 @@
-flcgen_add_test(simulator_test SOURCES kinematics_test.cpp path_test.cpp closed_loop_test.cpp)
+flcgen_add_test(simulator_test SOURCES kinematics_test.cpp path_test.cpp closed_loop_test.cpp
+                hardening_simulator_test.cpp)
