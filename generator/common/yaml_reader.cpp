@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <map>
+#include <sstream>
+
+#include "common/atomic_file.hpp"
 
 namespace flcgen {
 namespace {
@@ -52,10 +54,10 @@ SourceLocation location_of(const YAML::Node& node, const std::string& file) {
 }
 
 // yaml-cpp's messages name the parser's state; for the common slips, say what the writer did.
-std::string syntax_hint(const std::string& path, const YAML::ParserException& e) {
+std::string syntax_hint(const std::string& text, const YAML::ParserException& e) {
   if (e.msg == YAML::ErrorMsg::END_OF_SEQ_FLOW) return " (a '[' before this point is not closed by ']')";
   if (e.msg == YAML::ErrorMsg::END_OF_MAP_FLOW) return " (a '{' before this point is not closed by '}')";
-  std::ifstream in(path);
+  std::istringstream in(text);
   std::string line;
   for (int i = 0; i <= e.mark.line; ++i)
     if (!std::getline(in, line)) return "";
@@ -70,13 +72,14 @@ YamlValue::YamlValue(YAML::Node node, std::string file, std::string context)
     : node_(std::move(node)), file_(std::move(file)), context_(std::move(context)) {}
 
 YamlValue YamlValue::load_file(const std::string& path) {
+  // Read here rather than by yaml-cpp, so that a folder or a device is refused with its path
+  // instead of read forever (/dev/zero) or failing without one.
+  const std::string text = read_file(path);
   std::vector<YAML::Node> documents;
   try {
-    documents = YAML::LoadAllFromFile(path);
-  } catch (const YAML::BadFile&) {
-    throw SpecError({path, 0, 0}, "cannot open file");
+    documents = YAML::LoadAll(text);
   } catch (const YAML::ParserException& e) {
-    throw SpecError({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg + syntax_hint(path, e));
+    throw SpecError({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg + syntax_hint(text, e));
   }
   // YAML::LoadFile would silently drop everything after a '---' line; what follows it is usually
   // meant to be part of the spec, and reporting it as missing would point at the wrong place.
@@ -169,6 +172,9 @@ std::pair<double, double> YamlValue::range() const {
   const std::vector<double> ends = numbers(2);
   if (!(ends[0] < ends[1]))
     fail("expected [min, max] with min < max, got [" + node_[0].Scalar() + ", " + node_[1].Scalar() + "]");
+  if (std::abs(ends[0]) > kMaxRangeMagnitude || std::abs(ends[1]) > kMaxRangeMagnitude)
+    fail("expected [min, max] with both ends within -1e150 and 1e150 (wider ranges overflow the engine's "
+         "arithmetic), got [" + node_[0].Scalar() + ", " + node_[1].Scalar() + "]");
   return {ends[0], ends[1]};
 }
 

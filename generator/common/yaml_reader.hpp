@@ -16,6 +16,12 @@
 
 namespace flcgen {
 
+// The largest magnitude of a range's ends (inputs and outputs). Within it, every product of two
+// differences of ends (a grid step times a count, a squared distance in a Gaussian, a Mamdani
+// moment summed over a million samples) stays finite in double arithmetic with room to spare;
+// [-1e308, 1e308] made `eval` print NaN and infinities.
+inline constexpr double kMaxRangeMagnitude = 1e150;
+
 class YamlValue {
  public:
   YamlValue(YAML::Node node, std::string file, std::string context);
@@ -45,7 +51,7 @@ class YamlValue {
   // Sequence access: checks the node is a sequence (of the given length when length >= 0).
   std::vector<YamlValue> items(int length = -1) const;
   std::vector<double> numbers(int length = -1) const;
-  // [min, max] with min < max.
+  // [min, max] with min < max, both within +-kMaxRangeMagnitude.
   std::pair<double, double> range() const;
 
   [[noreturn]] void fail(const std::string& message) const;
