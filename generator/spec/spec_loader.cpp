@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <unordered_map>
 
 #include "common/number_format.hpp"
 #include "common/yaml_reader.hpp"
@@ -216,6 +217,29 @@ void parse_constant_terms(const YamlValue& terms, OutputVariable& output, const 
   }
 }
 
+// A linear consequent's least and greatest value over the input box, as the engine computes it
+// (sum_i c_i x_i in input order, then + c_0): every product and sum is monotone in each x_i, so
+// the extremes are at corners and these are exactly the engine's. A term that leaves the output's
+// range is an error, as a constant outside it is: the firmware saturates at the range, and a
+// term reaching 1e308 gave infinities in `eval`.
+void check_linear_bounds(const OutputTerm& term, const OutputVariable& output, const std::vector<InputVariable>& inputs) {
+  double lo = 0.0, hi = 0.0;
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    const double at_min = term.coefficients[i] * inputs[i].min, at_max = term.coefficients[i] * inputs[i].max;
+    lo += std::min(at_min, at_max);
+    hi += std::max(at_min, at_max);
+  }
+  lo += term.value;
+  hi += term.value;
+  if (lo >= output.min && hi <= output.max) return;
+  throw SpecError(term.where, "term " + quoted(term.name) + " of output " + quoted(output.name) +
+                                  ": over the inputs' ranges it spans [" + format_number(lo) + ", " + format_number(hi) +
+                                  "], outside the output's range [" + format_number(output.min) + ", " +
+                                  format_number(output.max) +
+                                  "]; widen the output's range to cover it, or change the term's coefficients or "
+                                  "constant (the firmware saturates at the range)");
+}
+
 // `type: linear`: `- {name: A, coefficients: {input: c, ...}, constant: c0}`, a coefficient for
 // every input (0 for an input the term does not depend on), so a file says what it means.
 void parse_linear_terms(const YamlValue& terms, OutputVariable& output, const std::vector<InputVariable>& inputs) {
@@ -242,6 +266,7 @@ void parse_linear_terms(const YamlValue& terms, OutputVariable& output, const st
         coefficients.fail("missing the coefficient of input " + quoted(inputs[i].name) +
                           "; every input needs one (write 0 for an input the term does not use)");
     term.value = reader.required("constant").as_number();
+    check_linear_bounds(term, output, inputs);
     output.terms.push_back(term);
   }
 }
@@ -299,12 +324,14 @@ OutputVariable parse_output(const YamlValue& value, const std::vector<InputVaria
       break;
   }
   if (output.terms.empty()) terms.fail("expected at least one term");
-  for (size_t i = 0; i < output.terms.size(); ++i)
-    for (size_t j = 0; j < i; ++j)
-      if (output.terms[j].name == output.terms[i].name)
-        throw SpecError(output.terms[i].where, "duplicate term name " + quoted(output.terms[i].name) + " in output " +
-                                                   quoted(output.name) + " (first at line " +
-                                                   std::to_string(output.terms[j].where.line) + ")");
+  std::unordered_map<std::string, size_t> first_of_name;
+  for (size_t i = 0; i < output.terms.size(); ++i) {
+    const auto [first, inserted] = first_of_name.emplace(output.terms[i].name, i);
+    if (!inserted)
+      throw SpecError(output.terms[i].where, "duplicate term name " + quoted(output.terms[i].name) + " in output " +
+                                                 quoted(output.name) + " (first at line " +
+                                                 std::to_string(output.terms[first->second].where.line) + ")");
+  }
   return output;
 }
 
@@ -315,18 +342,32 @@ int find_input(const Spec& spec, const YamlValue& name_value) {
   name_value.fail("unknown input " + quoted(name) + "; expected one of " + names_of(spec.inputs));
 }
 
-int find_input_term(const InputVariable& input, const YamlValue& name_value) {
+// Term name -> index of one variable, built once per rule section: a scan per rule test was
+// quadratic in a rule table as large as its grid.
+using TermIndex = std::unordered_map<std::string, int>;
+template <typename Variable>
+TermIndex index_terms(const Variable& variable) {
+  TermIndex index;
+  for (size_t t = 0; t < variable.terms.size(); ++t) index.emplace(variable.terms[t].name, static_cast<int>(t));
+  return index;
+}
+int lookup(const TermIndex& terms, const std::string& name) {
+  const auto found = terms.find(name);
+  return found == terms.end() ? -1 : found->second;
+}
+
+int find_input_term(const InputVariable& input, const TermIndex& terms, const YamlValue& name_value) {
   const std::string name = name_value.as_string();
-  const int index = input.term_index(name);
+  const int index = lookup(terms, name);
   if (index < 0)
     name_value.fail("unknown term " + quoted(name) + " of input " + quoted(input.name) + "; expected one of " +
                     names_of(input.terms));
   return index;
 }
 
-int find_output_term(const OutputVariable& output, const YamlValue& name_value) {
+int find_output_term(const OutputVariable& output, const TermIndex& terms, const YamlValue& name_value) {
   const std::string name = name_value.as_string();
-  const int index = output.term_index(name);
+  const int index = lookup(terms, name);
   if (index < 0)
     name_value.fail("unknown output term " + quoted(name) + " of output " + quoted(output.name) + "; expected one of " +
                     names_of(output.terms));
@@ -346,20 +387,21 @@ std::vector<Rule> parse_rule_matrix(const Spec& spec, const YamlValue& value) {
   if (row_input == column_input) columns_value.fail("rows and columns must name different inputs");
   const InputVariable& rows = spec.inputs[row_input];
   const InputVariable& columns = spec.inputs[column_input];
+  const TermIndex row_terms = index_terms(rows), column_terms = index_terms(columns), output_terms = index_terms(spec.output);
 
   const YamlValue header_value = reader.required("column_terms");
   std::vector<int> column_of_cell;
+  std::vector<bool> column_seen(columns.terms.size(), false);
   for (const YamlValue& name : header_value.items()) {
-    const int term = find_input_term(columns, name);
-    for (int seen : column_of_cell)
-      if (seen == term) name.fail("column term " + quoted(columns.terms[term].name) + " appears twice");
+    const int term = find_input_term(columns, column_terms, name);
+    if (column_seen[term]) name.fail("column term " + quoted(columns.terms[term].name) + " appears twice");
+    column_seen[term] = true;
     column_of_cell.push_back(term);
   }
   if (column_of_cell.size() != columns.terms.size()) {
     std::string missing;
     for (size_t t = 0; t < columns.terms.size(); ++t)
-      if (std::find(column_of_cell.begin(), column_of_cell.end(), static_cast<int>(t)) == column_of_cell.end())
-        missing += (missing.empty() ? "" : ", ") + columns.terms[t].name;
+      if (!column_seen[t]) missing += (missing.empty() ? "" : ", ") + columns.terms[t].name;
     header_value.fail("expected all " + std::to_string(columns.terms.size()) + " terms of input " + quoted(columns.name) +
                       " as columns, got " + std::to_string(column_of_cell.size()) + " (missing " + missing + ")");
   }
@@ -368,7 +410,7 @@ std::vector<Rule> parse_rule_matrix(const Spec& spec, const YamlValue& value) {
   std::vector<bool> row_seen(rows.terms.size(), false);
   std::vector<Rule> rules;
   for (const auto& [key, cells_value] : named_entries(table)) {
-    const int row_term = find_input_term(rows, key);
+    const int row_term = find_input_term(rows, row_terms, key);
     row_seen[row_term] = true;
     const std::vector<YamlValue> cells = cells_value.items();
     if (cells.size() != column_of_cell.size())
@@ -379,7 +421,7 @@ std::vector<Rule> parse_rule_matrix(const Spec& spec, const YamlValue& value) {
       rule.antecedent.assign(2, Rule::kAnyTerm);
       rule.antecedent[row_input] = row_term;
       rule.antecedent[column_input] = column_of_cell[c];
-      rule.consequent = find_output_term(spec.output, cells[c]);
+      rule.consequent = find_output_term(spec.output, output_terms, cells[c]);
       rule.where = cells[c].where();
       rules.push_back(rule);
     }
@@ -392,8 +434,13 @@ std::vector<Rule> parse_rule_matrix(const Spec& spec, const YamlValue& value) {
 // `list:` rules, `- if: {input: term, ...}` (all tests hold: `inference.and`) or `- if_any:
 // {...}` (any test holds: `inference.or`), then `then: term`; an input left out is not tested.
 std::vector<Rule> parse_rule_list(const Spec& spec, const YamlValue& value) {
+  std::vector<TermIndex> input_terms;
+  for (const InputVariable& input : spec.inputs) input_terms.push_back(index_terms(input));
+  const TermIndex output_terms = index_terms(spec.output);
   std::vector<Rule> rules;
-  std::vector<size_t> test_counts;
+  // Each condition seen, with the line of its first rule. With one test `if` and `if_any` mean
+  // the same, so such a condition is keyed as an `if`.
+  std::map<std::pair<std::vector<int>, Connective>, int> first_line;
   for (const YamlValue& item : value.items()) {
     const MapReader reader(item, {"if", "if_any", "then"});
     Rule rule;
@@ -408,16 +455,13 @@ std::vector<Rule> parse_rule_list(const Spec& spec, const YamlValue& value) {
     if (tests.empty()) condition.fail("expected at least one 'input: term' test");
     for (const auto& [input_name, term_name] : tests) {
       const int input = find_input(spec, input_name);
-      rule.antecedent[input] = find_input_term(spec.inputs[input], term_name);
+      rule.antecedent[input] = find_input_term(spec.inputs[input], input_terms[input], term_name);
     }
-    rule.consequent = find_output_term(spec.output, reader.required("then"));
-    // With one test `if` and `if_any` mean the same.
-    for (size_t r = 0; r < rules.size(); ++r)
-      if (rules[r].antecedent == rule.antecedent &&
-          (rules[r].connective == rule.connective || (tests.size() == 1 && test_counts[r] == 1)))
-        item.fail("rule repeats the condition of the rule at line " + std::to_string(rules[r].where.line));
+    rule.consequent = find_output_term(spec.output, output_terms, reader.required("then"));
+    const auto [first, inserted] = first_line.emplace(
+        std::make_pair(rule.antecedent, tests.size() == 1 ? Connective::kAnd : rule.connective), rule.where.line);
+    if (!inserted) item.fail("rule repeats the condition of the rule at line " + std::to_string(first->second));
     rules.push_back(rule);
-    test_counts.push_back(tests.size());
   }
   if (rules.empty()) value.fail("expected at least one rule");
   return rules;
@@ -570,14 +614,15 @@ void check_term(const std::string& what, double lo, double hi, const char* range
 
 void validate_spec(const Spec& spec) {
   for (const InputVariable& input : spec.inputs) {
+    std::unordered_map<std::string, size_t> first_of_name;
     for (size_t i = 0; i < input.terms.size(); ++i) {
       check_term("term " + quoted(input.terms[i].name) + " of input " + quoted(input.name), input.min, input.max,
                  "input", input.terms[i]);
-      for (size_t j = 0; j < i; ++j)
-        if (input.terms[j].name == input.terms[i].name)
-          throw SpecError(input.terms[i].where, "duplicate term name " + quoted(input.terms[i].name) + " in input " +
-                                                    quoted(input.name) + " (first at line " +
-                                                    std::to_string(input.terms[j].where.line) + ")");
+      const auto [first, inserted] = first_of_name.emplace(input.terms[i].name, i);
+      if (!inserted)
+        throw SpecError(input.terms[i].where, "duplicate term name " + quoted(input.terms[i].name) + " in input " +
+                                                  quoted(input.name) + " (first at line " +
+                                                  std::to_string(input.terms[first->second].where.line) + ")");
     }
   }
   const OutputVariable& output = spec.output;
@@ -594,17 +639,22 @@ void validate_spec(const Spec& spec) {
     throw SpecError(output.where, std::string("defuzzification ") + defuzzifier_name(spec.inference.defuzzifier) +
                                       " does not fit output " + quoted(output.name) + " of type " +
                                       output_kind_name(output.kind));
-  for (size_t i = 0; i < spec.inputs.size(); ++i)
-    for (size_t j = 0; j < i; ++j)
-      if (spec.inputs[j].name == spec.inputs[i].name)
-        throw SpecError(spec.inputs[i].where, "duplicate input name " + quoted(spec.inputs[i].name) +
-                                                  " (first at line " + std::to_string(spec.inputs[j].where.line) + ")");
-  for (size_t i = 0; i < spec.inputs.size(); ++i)
-    for (size_t j = 0; j < i; ++j)
-      if (spec.inputs[i].role != InputRole::kNone && spec.inputs[i].role == spec.inputs[j].role)
-        throw SpecError(spec.inputs[i].where, "input " + quoted(spec.inputs[i].name) + ": role " +
-                                                  role_name(spec.inputs[i].role) + " is already given to input " +
-                                                  quoted(spec.inputs[j].name) + "; each role may be given once");
+  std::unordered_map<std::string, size_t> first_of_name;
+  for (size_t i = 0; i < spec.inputs.size(); ++i) {
+    const auto [first, inserted] = first_of_name.emplace(spec.inputs[i].name, i);
+    if (!inserted)
+      throw SpecError(spec.inputs[i].where, "duplicate input name " + quoted(spec.inputs[i].name) + " (first at line " +
+                                                std::to_string(spec.inputs[first->second].where.line) + ")");
+  }
+  std::map<InputRole, size_t> first_of_role;
+  for (size_t i = 0; i < spec.inputs.size(); ++i) {
+    if (spec.inputs[i].role == InputRole::kNone) continue;
+    const auto [first, inserted] = first_of_role.emplace(spec.inputs[i].role, i);
+    if (!inserted)
+      throw SpecError(spec.inputs[i].where, "input " + quoted(spec.inputs[i].name) + ": role " +
+                                                role_name(spec.inputs[i].role) + " is already given to input " +
+                                                quoted(spec.inputs[first->second].name) + "; each role may be given once");
+  }
 }
 
 Spec load_spec(const std::string& path) {
