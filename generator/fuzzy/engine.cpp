@@ -297,4 +297,12 @@ double Engine::total_weight(const double* inputs) const {
   return total;
 }
 
+double Engine::weight_cost() const {
+  double memberships = 0.0;
+  for (const CompiledInput& input : inputs_) memberships += static_cast<double>(input.terms.size());
+  // The dense form visits the combinations of active terms: two per input on a partition.
+  if (dense_) return memberships + static_cast<double>(1 << input_count());
+  return memberships + static_cast<double>(rules_.size()) * static_cast<double>(inputs_.size());
+}
+
 }  // namespace flcgen

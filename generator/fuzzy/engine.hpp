@@ -38,6 +38,9 @@ class Engine {
   }
   // The sum of rule strengths at a point: 0 means no rule fires there.
   double total_weight(const double* inputs) const;
+  // About how many memberships and rule tests one total_weight() takes, for a caller that bounds
+  // its work before it starts (check's coverage lint).
+  double weight_cost() const;
 
   // Mamdani: the output samples and the aggregated set at them (empty for Sugeno).
   const std::vector<double>& output_samples() const { return samples_; }

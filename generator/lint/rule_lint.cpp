@@ -58,6 +58,18 @@ void lint_coverage(const Spec& spec, std::vector<LintFinding>& findings) {
                             std::to_string(kMaxProbes)));
     return;
   }
+  // The probes times the engine's work per point: with thousands of terms and rules a few probe
+  // points already take minutes.
+  constexpr double kMaxOperations = 2e9;
+  const double operations = static_cast<double>(total) * engine.weight_cost();
+  if (operations > kMaxOperations) {
+    findings.push_back(spec_wide(LintFinding::Severity::kWarning, spec,
+                        "coverage not checked: " + std::to_string(total) + " probe points of " +
+                            std::to_string(static_cast<long long>(engine.weight_cost())) +
+                            " operations each is more than " + std::to_string(static_cast<long long>(kMaxOperations)) +
+                            " operations"));
+    return;
+  }
   std::vector<size_t> pick(spec.inputs.size(), 0);
   std::vector<double> x(spec.inputs.size());
   size_t gaps = 0;
@@ -129,16 +141,34 @@ std::vector<double> output_term_values(const Spec& spec) {
 }
 
 // Longest subsequence of values that is non-decreasing (direction +1) or non-increasing (-1);
-// returns which positions it keeps (O(n^2): rule lines are short).
+// returns which positions it keeps. Of equally long ones it keeps the one that ends first, each
+// element after the earliest predecessor that is as long: a Fenwick tree over the values' ranks
+// finds that predecessor in O(log n), so a line of tens of thousands of terms is no quadratic
+// wait. A NaN (a set with no area) extends nothing and is extended by nothing.
 std::vector<bool> longest_monotone(const std::vector<double>& values, int direction) {
   const size_t n = values.size();
+  std::vector<double> ranked;
+  for (double v : values)
+    if (v == v) ranked.push_back(v * direction);
+  std::sort(ranked.begin(), ranked.end());
+  ranked.erase(std::unique(ranked.begin(), ranked.end()), ranked.end());
+  // best[r]: the longest run ending at a value of rank <= r so far, and the earliest index that
+  // ends one (stored negated, so that a larger pair is the better one).
+  std::vector<std::pair<int, int>> best(ranked.size() + 1, {0, 1});
   std::vector<int> length(n, 1), previous(n, -1);
-  for (size_t i = 0; i < n; ++i)
-    for (size_t j = 0; j < i; ++j)
-      if ((values[i] - values[j]) * direction >= 0 && length[j] + 1 > length[i]) {
-        length[i] = length[j] + 1;
-        previous[i] = static_cast<int>(j);
-      }
+  for (size_t i = 0; i < n; ++i) {
+    if (values[i] != values[i]) continue;
+    const size_t rank = static_cast<size_t>(std::lower_bound(ranked.begin(), ranked.end(), values[i] * direction) -
+                                            ranked.begin()) + 1;
+    std::pair<int, int> longest{0, 1};
+    for (size_t r = rank; r > 0; r -= r & (~r + 1)) longest = std::max(longest, best[r]);
+    if (longest.first > 0) {
+      length[i] = longest.first + 1;
+      previous[i] = -longest.second;
+    }
+    const std::pair<int, int> entry{length[i], -static_cast<int>(i)};
+    for (size_t r = rank; r < best.size(); r += r & (~r + 1)) best[r] = std::max(best[r], entry);
+  }
   std::vector<bool> kept(n, false);
   int at = static_cast<int>(std::max_element(length.begin(), length.end()) - length.begin());
   for (; at >= 0; at = previous[at]) kept[at] = true;
@@ -193,6 +223,7 @@ void lint_monotonicity(const Spec& spec, std::vector<LintFinding>& findings) {
       std::string where_line;
       for (size_t i = 0; i < n; ++i)
         if (i != axis) where_line += (where_line.empty() ? "" : ", ") + spec.inputs[i].name + " " + spec.inputs[i].terms[fixed[i]].name;
+      const std::string of_line = where_line.empty() ? "" : " of " + where_line;  // one input: the line is the table
 
       std::vector<double> values;
       for (const Cell& c : line) values.push_back(c.value);
@@ -204,18 +235,19 @@ void lint_monotonicity(const Spec& spec, std::vector<LintFinding>& findings) {
         for (size_t k = 0; k < line.size(); ++k)
           if (!kept[k])
             reasons[line[k].rule].push_back("along " + along.name + ", the other " + std::to_string(line.size() - 1) +
-                                            " cells of " + where_line + " are " +
+                                            " cells" + of_line + " are " +
                                             (kept_up > kept_down ? "non-decreasing" : "non-increasing"));
+      }
+      int positive = 0, negative = 0;  // counted once per line: per cell it was quadratic in the line
+      for (const Cell& c : line) {
+        positive += sign(c.value) > 0;
+        negative += sign(c.value) < 0;
       }
       for (size_t k = 0; k < line.size(); ++k) {
         const int s = sign(line[k].value);
-        int same = 0, opposite = 0;
-        for (size_t m = 0; m < line.size(); ++m) {
-          if (m == k || sign(line[m].value) == 0) continue;
-          (sign(line[m].value) == s ? same : opposite)++;
-        }
+        const int same = (s > 0 ? positive : negative) - 1, opposite = s > 0 ? negative : positive;
         if (s != 0 && same == 0 && opposite >= 2)
-          reasons[line[k].rule].push_back("every other cell of " + where_line + " turns the other way (" +
+          reasons[line[k].rule].push_back("every other cell" + of_line + " turns the other way (" +
                                           (s > 0 ? "negative" : "positive") + " " + spec.output.name + ")");
       }
 
@@ -240,18 +272,25 @@ void lint_monotonicity(const Spec& spec, std::vector<LintFinding>& findings) {
 }
 
 void lint_unused(const Spec& spec, std::vector<LintFinding>& findings) {
+  // One pass over the rules, not one per term: thousands of terms times thousands of rules.
+  std::vector<std::vector<bool>> input_used(spec.inputs.size());
+  for (size_t i = 0; i < spec.inputs.size(); ++i) input_used[i].assign(spec.inputs[i].terms.size(), false);
+  std::vector<bool> output_used(spec.output.terms.size(), false);
+  for (const Rule& rule : spec.rules) {
+    for (size_t i = 0; i < spec.inputs.size(); ++i)
+      if (rule.antecedent[i] != Rule::kAnyTerm) input_used[i][static_cast<size_t>(rule.antecedent[i])] = true;
+    output_used[static_cast<size_t>(rule.consequent)] = true;
+  }
   for (size_t i = 0; i < spec.inputs.size(); ++i)
     for (size_t t = 0; t < spec.inputs[i].terms.size(); ++t) {
-      const bool used = std::any_of(spec.rules.begin(), spec.rules.end(),
-                                    [&](const Rule& r) { return r.antecedent[i] == static_cast<int>(t); });
+      const bool used = input_used[i][t];
       if (!used)
         findings.push_back({LintFinding::Severity::kWarning, spec.inputs[i].terms[t].where,
                             "term '" + spec.inputs[i].terms[t].name + "' of input '" + spec.inputs[i].name +
                                 "' is not used by any rule"});
     }
   for (size_t t = 0; t < spec.output.terms.size(); ++t) {
-    const bool used = std::any_of(spec.rules.begin(), spec.rules.end(),
-                                  [&](const Rule& r) { return r.consequent == static_cast<int>(t); });
+    const bool used = output_used[t];
     if (!used)
       findings.push_back({LintFinding::Severity::kWarning, spec.output.terms[t].where,
                           "output term '" + spec.output.terms[t].name + "' is not used by any rule"});
