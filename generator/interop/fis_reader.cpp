@@ -110,7 +110,7 @@ class FisReader {
       if (section.rfind(prefix, 0) == 0 && section.size() > prefix.size()) {
         const std::string digits = section.substr(prefix.size());
         if (digits.find_first_not_of("0123456789") == std::string::npos && digits[0] != '0') {
-          const int index = std::stoi(digits);
+          const int index = checked_index(digits, token, "section [" + section + "]");
           auto& variables = prefix == "Input" ? inputs_ : outputs_;
           if (variables.count(index)) duplicate();
           variables[index].header = token;
@@ -119,6 +119,14 @@ class FisReader {
       }
     }
     cursor_.fail(token, "unknown section [" + section + "]; expected System, Input<k>, Output<k> or Rules");
+  }
+
+  // A section's or MF's index (digits only, checked by the caller): at most 1000000, as every
+  // count of the file; std::stoi's own out_of_range said only "stoi".
+  int checked_index(const std::string& digits, const Token& token, const std::string& what) {
+    if (digits.size() > 7 || std::stol(digits) > 1'000'000)
+      cursor_.fail(token, what + ": index " + digits + " is too large; expected at most 1000000");
+    return std::stoi(digits);
   }
 
   TextValue string_value(const std::string& key) {
@@ -201,7 +209,7 @@ class FisReader {
         variable.num_mfs = NumberValue{token, static_cast<double>(integer_value(k))};
       } else if (k.rfind("MF", 0) == 0 && k.size() > 2 && k.find_first_not_of("0123456789", 2) == std::string::npos &&
                  k[2] != '0') {
-        const int index = std::stoi(k.substr(2));
+        const int index = checked_index(k.substr(2), key, k);
         seen(variable.mfs.count(index) > 0);
         MfDraft mf;
         mf.key = key;
