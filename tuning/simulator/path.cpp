@@ -99,6 +99,9 @@ Scenario load_scenario(const std::string& file) {
   std::vector<PathSegment> segments;
   double distance = 0.0;
   const YamlValue list = reader.required("segments");
+  if (list.is_sequence() && list.node().size() > static_cast<size_t>(kMaxScenarioSegments))
+    list.fail(std::to_string(list.node().size()) + " segments, more than the limit of " +
+              std::to_string(kMaxScenarioSegments) + " per scenario");
   for (const YamlValue& item : list.items()) {
     const MapReader kind_reader(item.renamed("segment"), {"line", "arc"});
     if (kind_reader.entries().size() != 1) item.fail("expected one of 'line' or 'arc' per segment");

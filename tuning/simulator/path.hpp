@@ -71,6 +71,10 @@ struct Scenario {
   ReferencePath path;
 };
 
+// A scenario file holds at most this many segments: the YAML of one costs about a kilobyte in the
+// parser, and a path that long is several scenarios (the run's cost is bounded by --max-steps).
+inline constexpr long kMaxScenarioSegments = 100'000;
+
 Scenario load_scenario(const std::string& path);
 
 }  // namespace flcgen

@@ -1,8 +1,22 @@
 #include "simulator/simulator.hpp"
 
+#include <stdexcept>
+
+#include "common/number_format.hpp"
 #include "spec/source_location.hpp"
 
 namespace flcgen {
+
+long checked_step_count(const ReferencePath& path, double speed_mps, double period_s) {
+  const double steps = planned_step_count(path, speed_mps, period_s);
+  const std::string run = "a run at " + format_number(speed_mps) + " m/s over " + format_number(path.length_m()) + " m";
+  if (!(steps >= 1.0))
+    throw std::invalid_argument(run + " takes less than one control period of " + format_number(period_s) + " s");
+  if (!(steps <= kMaxStepsPerRun))
+    throw std::invalid_argument(run + " takes " + format_number(steps) + " control periods of " +
+                                format_number(period_s) + " s, more than " + format_number(kMaxStepsPerRun));
+  return static_cast<long>(steps);
+}
 
 const char* plant_name(PlantKind plant) { return plant == PlantKind::kIdeal ? "ideal" : "realistic"; }
 

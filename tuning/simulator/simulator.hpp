@@ -53,6 +53,18 @@ struct ControllerInputMap {
   static ControllerInputMap from_spec(const Spec& spec);
 };
 
+// The control periods a run takes: the path's length over speed * period, rounded up (a period
+// ending within 1e-9 of the end starts no other). A double, so that a command can compare it with
+// its limit (--max-steps) before any run starts.
+inline double planned_step_count(const ReferencePath& path, double speed_mps, double period_s) {
+  return std::ceil(path.length_m() / (speed_mps * period_s) - 1e-9);
+}
+// The same as a count the loop can run: throws std::invalid_argument when it is less than one
+// period (nothing would be measured) or more than kMaxStepsPerRun, where converting it was
+// undefined (a 1e-300 m/s run took 0 steps and reported every RMSE as 0).
+inline constexpr double kMaxStepsPerRun = 1e15;
+long checked_step_count(const ReferencePath& path, double speed_mps, double period_s);
+
 // Runs one closed loop. `controller(const double* inputs)` returns the output in the spec's
 // units; it is called once per control period.
 template <class Controller>

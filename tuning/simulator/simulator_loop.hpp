@@ -94,10 +94,6 @@ inline WheelSpeeds saturate(WheelSpeeds w, double limit) {
   return {std::clamp(w.left_radps, -limit, limit), std::clamp(w.right_radps, -limit, limit)};
 }
 
-inline long step_count(const ReferencePath& path, double speed, double period) {
-  return static_cast<long>(std::ceil(path.length_m() / (speed * period) - 1e-9));
-}
-
 }  // namespace detail
 
 template <class Controller>
@@ -110,7 +106,7 @@ TrackingMetrics simulate(const Spec& spec, const Controller& controller, const R
   const double lookahead_m = spec.guidance.lookahead_m(speed);
   const double error_sign = spec.heading_error_sign == HeadingErrorSign::kRobotMinusTarget ? 1.0 : -1.0;
   const double omega_sign = spec.omega_sign == OmegaSign::kCounterclockwisePositive ? 1.0 : -1.0;
-  const long steps = detail::step_count(path, speed, period);
+  const long steps = checked_step_count(path, speed, period);
 
   ReferencePath::Cursor reference_cursor(path), lookahead_cursor(path);
   const PathSample start = path.sample(0.0);
