@@ -116,6 +116,7 @@ add_executable(flcgen
   generator/cli/verify_command.cpp
   generator/cli/import_command.cpp
   generator/cli/export_command.cpp
+  generator/cli/limits.cpp
 )
 target_link_libraries(flcgen PRIVATE flcgen_core)
 target_include_directories(flcgen PRIVATE generator)

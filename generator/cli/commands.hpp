@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "cli/limits.hpp"
+
 namespace flcgen {
 
 struct CheckOptions {
@@ -19,6 +21,7 @@ struct EvalOptions {
   int grid = 0;
   std::string points_path;
   std::string output_path;  // empty: standard output
+  long max_points = kDefaultMaxGridPoints;
 };
 int run_eval(const EvalOptions& options);
 
@@ -34,6 +37,7 @@ struct SimulateOptions {
   std::string csv_dir;
   std::string plot_dir;
   std::string controller = "float";  // or "fixed": the generated firmware's arithmetic (host model)
+  long max_steps = kDefaultMaxSteps;
 };
 int run_simulate(const SimulateOptions& options);
 
@@ -51,6 +55,7 @@ struct TuneOptions {
   int threads = 0;
   bool json = false;
   std::string plot_dir;
+  long max_steps = kDefaultMaxSteps;
 };
 int run_tune(const TuneOptions& options);
 
@@ -76,6 +81,7 @@ struct VerifyOptions {
   std::string target = "c";              // or "verilog": Verilator and Icarus Verilog against the host model
   int latency = 0;                       // verilog: as for generate
   long verilog_vectors = 10'000'000;     // verilog: vectors simulated by Verilator
+  long max_steps = kDefaultMaxSteps;      // closed loop: control periods per run
 };
 int run_verify(const VerifyOptions& options);
 

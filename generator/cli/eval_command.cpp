@@ -27,9 +27,34 @@ void append_row(std::string& out, const std::vector<double>& x, double y) {
   out += cell;
 }
 
+// A cell as a message shows it: control bytes (a NUL) as \xHH, so that they are seen.
+std::string shown(const std::string& cell) {
+  std::string out;
+  for (unsigned char c : cell) {
+    if (c >= 0x20 && c != 0x7f) {
+      out += static_cast<char>(c);
+      continue;
+    }
+    char escaped[8];
+    std::snprintf(escaped, sizeof escaped, "\\x%02X", c);
+    out += escaped;
+  }
+  return out;
+}
+
+// The cell without the spaces and tabs around it ("0.1, 0.2" is common CSV).
+std::string trimmed(const std::string& cell) {
+  const size_t first = cell.find_first_not_of(" \t");
+  if (first == std::string::npos) return "";
+  return cell.substr(first, cell.find_last_not_of(" \t") - first + 1);
+}
+
 // Reads a CSV whose header names the spec's inputs (in any order); extra columns are an error.
+// A UTF-8 byte order mark before the header is skipped, as the YAML reader skips it.
 std::vector<std::vector<double>> read_points(const std::string& path, const Spec& spec) {
-  std::istringstream in(read_file(path));
+  std::string text = read_file(path);
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
+  std::istringstream in(text);
   std::string line;
   int line_number = 0;
   std::vector<int> column_to_input;
@@ -50,13 +75,14 @@ std::vector<std::vector<double>> read_points(const std::string& path, const Spec
     }
     if (column_to_input.empty()) {
       for (size_t c = 0; c < cells.size(); ++c) {
+        const std::string name = trimmed(cells[c]);
         int found = -1;
         for (size_t i = 0; i < spec.inputs.size(); ++i)
-          if (spec.inputs[i].name == cells[c]) found = static_cast<int>(i);
+          if (spec.inputs[i].name == name) found = static_cast<int>(i);
         if (found < 0)
-          throw SpecError({path, line_number, columns[c]}, "column '" + cells[c] + "' is not an input of the spec");
+          throw SpecError({path, line_number, columns[c]}, "column '" + shown(cells[c]) + "' is not an input of the spec");
         for (int seen : column_to_input)
-          if (seen == found) throw SpecError({path, line_number, columns[c]}, "column '" + cells[c] + "' appears twice");
+          if (seen == found) throw SpecError({path, line_number, columns[c]}, "column '" + name + "' appears twice");
         column_to_input.push_back(found);
       }
       if (column_to_input.size() != spec.inputs.size())
@@ -69,10 +95,13 @@ std::vector<std::vector<double>> read_points(const std::string& path, const Spec
                                                   std::to_string(cells.size()));
     std::vector<double> x(spec.inputs.size());
     for (size_t c = 0; c < cells.size(); ++c) {
+      // The whole cell must be the number: strtod stops at a NUL byte or other trailing text,
+      // which "1\0" used to pass as 1.
+      const std::string cell = trimmed(cells[c]);
       char* end = nullptr;
-      const double v = std::strtod(cells[c].c_str(), &end);
-      if (cells[c].empty() || *end != '\0' || !std::isfinite(v))
-        throw SpecError({path, line_number, columns[c]}, "expected a finite number, got '" + cells[c] + "'");
+      const double v = std::strtod(cell.c_str(), &end);
+      if (cell.empty() || end != cell.c_str() + cell.size() || !std::isfinite(v))
+        throw SpecError({path, line_number, columns[c]}, "expected a finite number, got '" + shown(cells[c]) + "'");
       x[static_cast<size_t>(column_to_input[c])] = v;
     }
     points.push_back(x);
@@ -86,6 +115,11 @@ std::vector<std::vector<double>> read_points(const std::string& path, const Spec
 int run_eval(const EvalOptions& options) {
   const Spec spec = load_spec(options.spec_path);
   const Engine engine(spec);
+  OutputSet outputs;
+  outputs.add_input(options.spec_path);
+  outputs.add_input(options.points_path);
+  if (!options.output_path.empty()) outputs.reserve_file(options.output_path);
+  if (options.points_path.empty()) check_grid_size(options.grid > 0 ? options.grid : 21, spec.inputs.size(), options.max_points);
   std::string out = header_line(spec);
   if (!options.points_path.empty()) {
     for (const std::vector<double>& x : read_points(options.points_path, spec)) append_row(out, x, engine.evaluate(x.data()));
@@ -102,10 +136,12 @@ int run_eval(const EvalOptions& options) {
       if (i == 0) break;
     }
   }
-  if (options.output_path.empty())
+  if (options.output_path.empty()) {
     std::cout << out;
-  else
-    write_file_atomically(options.output_path, out);
+  } else {
+    outputs.add_file(options.output_path, out);
+    outputs.commit();
+  }
   return 0;
 }
 

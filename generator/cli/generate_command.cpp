@@ -24,8 +24,12 @@ int run_generate(const GenerateOptions& options) {
   // Render everything before writing anything: an error leaves the folder as it was.
   const std::vector<GeneratedFile> files =
       options.target == "verilog" ? emit_verilog_sources(model, spec, {options.latency}) : emit_c_sources(model, spec);
-  ensure_directory(options.output_dir);
-  for (const GeneratedFile& file : files) write_file_atomically(options.output_dir + "/" + file.name, file.contents);
+  // The set is written whole or not at all: a mixed set (a new header beside the old source)
+  // would compile into a controller that is neither.
+  OutputSet outputs;
+  outputs.add_input(options.spec_path);
+  for (const GeneratedFile& file : files) outputs.add_file(options.output_dir + "/" + file.name, file.contents);
+  outputs.commit();
   if (!options.quiet && options.target == "verilog") {
     const VerilogPipeline pipeline = verilog_pipeline(model, {options.latency});
     std::cerr << "generate: " << options.output_dir << "/{" << files[0].name << ", " << files[1].name << "}: latency "

@@ -34,7 +34,21 @@ int run_import(const ImportOptions& options) {
   Spec spec = interop::import_file(options.input_path, format);
   for (const std::string& role : options.roles) apply_role(spec, role);
   validate_spec(spec);  // the same checks as loading the written file, located in the source file
-  write_file_atomically(options.output_path, interop::spec_to_yaml(spec));
+  OutputSet outputs;
+  outputs.add_input(options.input_path);
+  outputs.add_file(options.output_path, interop::spec_to_yaml(spec));
+  // A safety net under every reader: the staged file is loaded as `check` will load it, and a
+  // spec that does not load is not written (a reader that lets through what the YAML loader
+  // refuses, a constant outside the output's range, is a bug to fix there, not a file to leave).
+  try {
+    load_spec(outputs.staged_path(options.output_path));
+  } catch (const SpecError& e) {
+    throw SpecError({options.input_path, 0, 0}, "the imported controller is not a valid flcgen spec, so " +
+                                                    options.output_path + " is not written: " + e.message() +
+                                                    " (line " + std::to_string(e.where().line) +
+                                                    " of the spec it would write)");
+  }
+  outputs.commit();
   std::cout << options.input_path << ": " << spec.inputs.size() << " inputs, " << spec.output.terms.size() << " "
             << output_kind_name(spec.output.kind) << " output terms, " << spec.rules.size() << " rules -> "
             << options.output_path << "\n";

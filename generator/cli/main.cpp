@@ -2,16 +2,90 @@
 // fixed-point firmware -> verification.
 //
 // Exit codes: 0 success; 1 the check or verification found a problem; 2 bad input (the message
-// names file:line:col) or bad usage.
+// names file:line:col), bad usage, or an output that could not be written (standard output too).
 #include <CLI/CLI.hpp>
 
-#include <cstdio>
+#include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <iostream>
+#include <streambuf>
 
 #include "cli/commands.hpp"
+#include "cli/limits.hpp"
 #include "spec/source_location.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+// A whole number in [lo, hi], checked on the text before CLI11 converts it: CLI11 turned
+// "--seed -1" into 18446744073709551615 and printed DBL_MAX in full for a negative --threads.
+CLI::Validator whole_number(std::uint64_t lo, std::uint64_t hi, const std::string& lo_note = "") {
+  const std::string expected =
+      "expected a whole number from " + std::to_string(lo) + lo_note + " to " + std::to_string(hi) + ", got ";
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, error] = std::from_chars(text.data(), end, value);
+        if (text.empty() || ptr != end || error != std::errc() || value < lo || value > hi) return expected + text;
+        return "";
+      },
+      "INT in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+
+CLI::Validator seconds() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !std::isfinite(value) || value < 0.0)
+          return "expected a number of seconds >= 0, got " + text;
+        return "";
+      },
+      "SECONDS >= 0");
+}
+
+const CLI::Validator kThreads = whole_number(0, 1024, " (one per core)");
+
+// std::cout's buffer: writes to file descriptor 1 and keeps the first error. Through stdio a write
+// error (a full disk, `> /dev/full`) went unnoticed and the output was lost with exit 0.
+class StdoutBuffer : public std::streambuf {
+ public:
+  StdoutBuffer() { setp(buffer_, buffer_ + sizeof buffer_); }
+  int error() const { return error_; }
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (sync() != 0) return traits_type::eof();
+    if (!traits_type::eq_int_type(c, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(c);
+      pbump(1);
+    }
+    return traits_type::not_eof(c);
+  }
+  int sync() override {
+    for (const char* next = pbase(); next < pptr() && error_ == 0;) {
+      const ssize_t n = ::write(STDOUT_FILENO, next, static_cast<size_t>(pptr() - next));
+      if (n >= 0)
+        next += n;
+      else if (errno != EINTR)
+        error_ = errno;
+    }
+    setp(buffer_, buffer_ + sizeof buffer_);
+    return error_ == 0 ? 0 : -1;
+  }
+
+ private:
+  char buffer_[1 << 16];
+  int error_ = 0;
+};
+
+int run_command_line(int argc, char** argv) {
   using namespace flcgen;
   CLI::App app{"flcgen " FLCGEN_VERSION ": fuzzy-logic controller specs to verified fixed-point firmware"};
   app.require_subcommand(1);
@@ -26,10 +100,12 @@ int main(int argc, char** argv) {
   CLI::App* eval_cmd = app.add_subcommand("eval", "Write the float control surface as CSV");
   eval_cmd->add_option("spec", eval.spec_path, "Controller spec (YAML)")->required();
   auto* grid = eval_cmd->add_option("--grid", eval.grid, "Points per input on a uniform grid, ends included")
-                   ->check(CLI::Range(2, 100000));
+                   ->check(whole_number(2, 100000));
   auto* points = eval_cmd->add_option("--points", eval.points_path, "CSV of input points (header: input names)");
   grid->excludes(points);
   eval_cmd->add_option("-o,--output", eval.output_path, "Write the CSV here instead of standard output");
+  eval_cmd->add_option("--max-points", eval.max_points, "Refuse a grid of more points (default 1000000)")
+      ->check(whole_number(1, 1'000'000'000'000));
 
   SimulateOptions simulate;
   CLI::App* sim_cmd = app.add_subcommand("simulate", "Closed-loop simulation; prints the paper's Table 3 layout");
@@ -38,9 +114,12 @@ int main(int argc, char** argv) {
   sim_cmd->add_option("--speeds", simulate.speeds_mps, "Reference speeds in m/s")->delimiter(',');
   sim_cmd->add_option("--plant", simulate.plant, "ideal or realistic")->check(CLI::IsMember({"ideal", "realistic"}));
   sim_cmd->add_option("--trials", simulate.trials, "Seeded trials per speed (default 1, or 30 for realistic)")
-      ->check(CLI::Range(1, 100000));
-  sim_cmd->add_option("--seed", simulate.seed, "Seed of the realistic plant's noise");
-  sim_cmd->add_option("--threads", simulate.threads, "Threads (0: one per core)")->check(CLI::NonNegativeNumber);
+      ->check(whole_number(1, 100000));
+  sim_cmd->add_option("--seed", simulate.seed, "Seed of the realistic plant's noise")
+      ->check(whole_number(0, UINT64_MAX));
+  sim_cmd->add_option("--threads", simulate.threads, "Threads (0: one per core)")->check(kThreads);
+  sim_cmd->add_option("--max-steps", simulate.max_steps, "Refuse a run of more control periods (default 1000000)")
+      ->check(whole_number(1, 1'000'000'000'000'000));
   sim_cmd->add_flag("--json", simulate.json, "Print JSON instead of the table");
   sim_cmd->add_option("--csv", simulate.csv_dir, "Write the time series of each speed (trial 0) into this folder");
   sim_cmd->add_option("--plot", simulate.plot_dir, "Write PNG figures (gnuplot) into this folder");
@@ -55,12 +134,14 @@ int main(int argc, char** argv) {
   tune_cmd->add_option("-o,--output", tune.output_path, "Tuned spec (YAML)")->required();
   tune_cmd->add_option("--report", tune.report_path, "JSON report (default: beside the output, *.report.json)");
   tune_cmd->add_option("--algorithm", tune.algorithm, "GLOBAL+LOCAL, GLOBAL or LOCAL NLopt algorithm names");
-  tune_cmd->add_option("--max-evals", tune.max_evals, "Evaluation budget")->check(CLI::PositiveNumber);
-  tune_cmd->add_option("--max-time", tune.max_time_s, "Wall-time budget in seconds (0: none)")->check(CLI::NonNegativeNumber);
-  tune_cmd->add_option("--seed", tune.seed, "Seed of NLopt's stochastic algorithms")->each([&](const std::string&) {
-    tune.seed_given = true;
-  });
-  tune_cmd->add_option("--threads", tune.threads, "Threads (0: one per core)")->check(CLI::NonNegativeNumber);
+  tune_cmd->add_option("--max-evals", tune.max_evals, "Evaluation budget")->check(whole_number(1, INT32_MAX));
+  tune_cmd->add_option("--max-time", tune.max_time_s, "Wall-time budget in seconds (0: none)")->check(seconds());
+  tune_cmd->add_option("--seed", tune.seed, "Seed of NLopt's stochastic algorithms")
+      ->check(whole_number(0, UINT32_MAX))
+      ->each([&](const std::string&) { tune.seed_given = true; });
+  tune_cmd->add_option("--threads", tune.threads, "Threads (0: one per core)")->check(kThreads);
+  tune_cmd->add_option("--max-steps", tune.max_steps, "Refuse a run of more control periods (default 1000000)")
+      ->check(whole_number(1, 1'000'000'000'000'000));
   tune_cmd->add_flag("--json", tune.json, "Print the JSON report instead of the summary");
   tune_cmd->add_option("--plot", tune.plot_dir, "Write convergence and before/after figures into this folder");
 
@@ -71,7 +152,7 @@ int main(int argc, char** argv) {
   generate_cmd->add_option("--target", generate.target, "c (default) or verilog: <prefix>_flc.v and the host model")
       ->check(CLI::IsMember({"c", "verilog"}));
   generate_cmd->add_option("--latency", generate.latency, "verilog: pipeline latency in clocks (default: every stage registered)")
-      ->check(CLI::Range(1, 16));
+      ->check(whole_number(1, 16));
   generate_cmd->add_flag("--dump-resolved", generate.dump_resolved, "Print the resolved fixed-point model (JSON)");
   generate_cmd->add_flag("-q,--quiet", generate.quiet, "No summary on standard error");
 
@@ -81,17 +162,19 @@ int main(int argc, char** argv) {
   verify_cmd->add_option("--scenario", verify.scenario_paths, "Scenario for the closed-loop comparison (repeatable)");
   verify_cmd->add_option("--speeds", verify.speeds_mps, "Speeds of the closed-loop comparison in m/s")->delimiter(',');
   verify_cmd->add_option("--target-vectors", verify.target_vectors, "Vectors run on the emulated Cortex-M4")
-      ->check(CLI::Range(1000L, 100'000'000L));
+      ->check(whole_number(1000, 100'000'000));
   verify_cmd->add_flag("--skip-target", verify.skip_target, "Skip the qemu run and the target cost figures");
-  verify_cmd->add_option("--threads", verify.threads, "Threads (0: one per core)")->check(CLI::NonNegativeNumber);
+  verify_cmd->add_option("--threads", verify.threads, "Threads (0: one per core)")->check(kThreads);
+  verify_cmd->add_option("--max-steps", verify.max_steps, "Refuse a closed-loop run of more control periods (default 1000000)")
+      ->check(whole_number(1, 1'000'000'000'000'000));
   verify_cmd->add_flag("--json", verify.json, "Print the JSON report instead of the summary");
   verify_cmd->add_option("--report", verify.report_path, "Also write the JSON report to this file");
   verify_cmd->add_option("--target", verify.target, "c (default) or verilog: simulate <prefix>_flc.v against the host model")
       ->check(CLI::IsMember({"c", "verilog"}));
   verify_cmd->add_option("--latency", verify.latency, "verilog: pipeline latency in clocks, as for generate")
-      ->check(CLI::Range(1, 16));
+      ->check(whole_number(1, 16));
   verify_cmd->add_option("--vectors", verify.verilog_vectors, "verilog: vectors simulated by Verilator")
-      ->check(CLI::Range(1000L, 5'000'000'000L));
+      ->check(whole_number(1000, 5'000'000'000));
 
   ImportOptions import_options;
   CLI::App* import_cmd = app.add_subcommand("import", "Read a MATLAB .fis, fuzzylite .fll or IEC 61131-7 .fcl controller");
@@ -136,4 +219,19 @@ int main(int argc, char** argv) {
     return 2;
   }
   return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  StdoutBuffer buffer;
+  std::streambuf* const stdio_buffer = std::cout.rdbuf(&buffer);
+  int exit_code = run_command_line(argc, argv);
+  std::cout.flush();
+  if (buffer.error() != 0) {
+    std::cerr << "flcgen: cannot write to standard output: " << std::strerror(buffer.error()) << "\n";
+    exit_code = 2;
+  }
+  std::cout.rdbuf(stdio_buffer);
+  return exit_code;
 }

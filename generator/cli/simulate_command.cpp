@@ -25,6 +25,13 @@ int simulate_with(const SimulateOptions& options, const Spec& spec, const Scenar
   experiment.trials = options.trials > 0 ? options.trials : experiment.plant == PlantKind::kRealistic ? 30 : 1;
   experiment.seed = options.seed;
   experiment.threads = options.threads;
+  // The folders are staged before the runs, so a folder that cannot be made fails first; the
+  // figures are rendered in the plot folder's staging and the whole set committed at the end.
+  OutputSet outputs;
+  outputs.add_input(options.spec_path);
+  outputs.add_input(options.scenario_path);
+  if (!options.csv_dir.empty()) outputs.stage_folder(options.csv_dir);
+  const std::string plot_stage = options.plot_dir.empty() ? "" : outputs.stage_folder(options.plot_dir);
   const std::vector<SpeedResult> results = run_experiment(spec, controller, scenario.path, experiment);
 
   if (!options.csv_dir.empty() || !options.plot_dir.empty()) {
@@ -38,14 +45,12 @@ int simulate_with(const SimulateOptions& options, const Spec& spec, const Scenar
       simulate(spec, controller, scenario.path, run, &trace.samples);
       traces.push_back(std::move(trace));
     }
-    if (!options.csv_dir.empty()) {
-      ensure_directory(options.csv_dir);
+    if (!options.csv_dir.empty())
       for (const SpeedTrace& trace : traces)
-        write_file_atomically(options.csv_dir + "/trace_v" + format_fixed(trace.speed_mps, 2) + ".csv",
-                              trace_csv(trace.samples));
-    }
-    if (!options.plot_dir.empty()) write_plots(options.plot_dir, spec, traces);
+        outputs.add_file(options.csv_dir + "/trace_v" + format_fixed(trace.speed_mps, 2) + ".csv", trace_csv(trace.samples));
+    if (!options.plot_dir.empty()) write_plots(plot_stage, spec, traces);
   }
+  outputs.commit();
 
   const ExperimentHeader header{spec.name + (options.controller == "fixed" ? " (fixed point)" : ""), scenario.name, scenario.path.length_m(), experiment.plant, experiment.trials,
                                 experiment.seed};
@@ -62,9 +67,8 @@ int run_simulate(const SimulateOptions& options) {
   const Spec spec = load_spec(options.spec_path);
   const Scenario scenario = load_scenario(options.scenario_path);
   ControllerInputMap::from_spec(spec);  // fail early with the spec's message
-  for (double v : options.speeds_mps)
-    if (!(v > 0.0) || !std::isfinite(v))
-      throw std::invalid_argument("--speeds: expected positive speeds in m/s, got " + format_number(v));
+  check_speeds(options.speeds_mps);
+  check_run_lengths({scenario}, options.speeds_mps, spec.control_period_s, options.max_steps);
   if (options.controller == "fixed") {
     const ResolvedModel model = resolve_fixed_point(spec, sha256_hex(read_file(options.spec_path)));
     return simulate_with(options, spec, scenario, FixedSimulationController(model));

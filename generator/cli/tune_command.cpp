@@ -50,6 +50,18 @@ int run_tune(const TuneOptions& options) {
   for (const std::string& path : options.scenario_paths) scenarios.push_back(load_scenario(path));
   for (const std::string& path : options.validation_paths) validation.push_back(load_scenario(path));
   ControllerInputMap::from_spec(spec);
+  // Every run the tuner and its report make, and every output, checked before the first
+  // evaluation: a refusal after minutes of tuning would lose them.
+  check_run_lengths(scenarios, tuning.speeds_mps, spec.control_period_s, options.max_steps);
+  check_run_lengths(validation, tuning.speeds_mps, spec.control_period_s, options.max_steps);
+  OutputSet outputs;
+  outputs.add_input(options.spec_path);
+  for (const std::string& path : options.scenario_paths) outputs.add_input(path);
+  for (const std::string& path : options.validation_paths) outputs.add_input(path);
+  const std::string report_path = options.report_path.empty() ? report_path_for(options.output_path) : options.report_path;
+  outputs.reserve_file(options.output_path);
+  outputs.reserve_file(report_path);
+  const std::string plot_stage = options.plot_dir.empty() ? "" : outputs.stage_folder(options.plot_dir);
 
   const ParameterCoding coding(spec);
   const Objective objective(tuning, scenarios, options.threads);
@@ -97,10 +109,10 @@ int run_tune(const TuneOptions& options) {
       "original; its comments below describe the original values.";
   const std::string tuned_text = write_tuned_spec(original_text, spec, tuned, banner);
 
-  const std::string report_path = options.report_path.empty() ? report_path_for(options.output_path) : options.report_path;
-  write_file_atomically(report_path, report.dump(2) + "\n");
-  write_file_atomically(options.output_path, tuned_text);
-  if (!options.plot_dir.empty()) write_tune_plots(options.plot_dir, inputs);
+  outputs.add_file(report_path, report.dump(2) + "\n");
+  outputs.add_file(options.output_path, tuned_text);
+  if (!options.plot_dir.empty()) write_tune_plots(plot_stage, inputs);
+  outputs.commit();
 
   std::fprintf(stderr, "tune: %d evaluations in %.1f s (%.0f evaluations/s, %.2e control steps/s), stopped by %s\n",
                result.evaluations, seconds, result.evaluations / seconds,

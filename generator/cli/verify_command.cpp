@@ -28,6 +28,15 @@ nlohmann::ordered_json metrics_json(const TrackingMetrics& m) {
   return {{"rmse_x_m", m.rmse_x_m}, {"rmse_y_m", m.rmse_y_m}, {"rmse_omega_radps", m.rmse_omega_radps}};
 }
 
+// --report: refused over an input like every output.
+void write_report(const VerifyOptions& options, const nlohmann::ordered_json& report) {
+  OutputSet outputs;
+  outputs.add_input(options.spec_path);
+  for (const std::string& path : options.scenario_paths) outputs.add_input(path);
+  outputs.add_file(options.report_path, report.dump(2) + "\n");
+  outputs.commit();
+}
+
 // --target verilog: the module against the host model in Verilator and Icarus Verilog.
 int run_verify_verilog(const VerifyOptions& options, const Spec& spec, const ResolvedModel& model) {
   const VerilogOptions verilog{options.latency};
@@ -46,7 +55,7 @@ int run_verify_verilog(const VerifyOptions& options, const Spec& spec, const Res
   report["mismatches"] = result.mismatches;
   report["verilog"] = verilog_check_json(result);
   report["passed"] = result.passed();
-  if (!options.report_path.empty()) write_file_atomically(options.report_path, report.dump(2) + "\n");
+  if (!options.report_path.empty()) write_report(options, report);
   if (options.json)
     std::cout << report.dump(2) << "\n";
   else
@@ -58,11 +67,19 @@ int run_verify_verilog(const VerifyOptions& options, const Spec& spec, const Res
 
 int run_verify(const VerifyOptions& options) {
   const Spec spec = load_spec(options.spec_path);
+  if (!options.report_path.empty()) {  // refused before the long checks, not after
+    OutputSet outputs;
+    outputs.add_input(options.spec_path);
+    for (const std::string& path : options.scenario_paths) outputs.add_input(path);
+    outputs.reserve_file(options.report_path);
+  }
   const ResolvedModel model = resolve_fixed_point(spec, sha256_hex(read_file(options.spec_path)));
   if (options.target == "verilog") return run_verify_verilog(options, spec, model);
   if (options.latency != 0) throw std::invalid_argument("verify: --latency applies to --target verilog only");
   std::vector<Scenario> scenarios;
   for (const std::string& path : options.scenario_paths) scenarios.push_back(load_scenario(path));
+  check_speeds(options.speeds_mps);
+  check_run_lengths(scenarios, options.speeds_mps, spec.control_period_s, options.max_steps);
 
   const TempFolder folder("verify");
   for (const GeneratedFile& file : emit_c_sources(model, spec))
@@ -160,7 +177,7 @@ int run_verify(const VerifyOptions& options) {
 
   report["passed"] = passed;
   text += passed ? "verify: all checks passed\n" : "verify: FAILED\n";
-  if (!options.report_path.empty()) write_file_atomically(options.report_path, report.dump(2) + "\n");
+  if (!options.report_path.empty()) write_report(options, report);
   if (options.json)
     std::cout << report.dump(2) << "\n";
   else
