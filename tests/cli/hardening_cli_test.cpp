@@ -68,14 +68,14 @@ TEST(Hardening, F02_SimulateRefusesAStepCountThatOverflowsInsteadOfReportingZero
   EXPECT_EQ(tiny.exit_code, 2);
   EXPECT_EQ(tiny.out, "");
   EXPECT_EQ(tiny.err, "flcgen: " + scenario("s_curve_40m") +
-                          ": a run at 1e-300 m/s over the path's 40.4071 m takes 4.04e+303 control periods of 0.01 s, "
+                          ": a run at 1e-300 m/s over the path's 40.381 m takes 4.04e+303 control periods of 0.01 s, "
                           "more than the limit of 1000000 (raise it with --max-steps)\n");
   // So fast that the path is over before the first period: no step would be measured at all.
   const Outcome huge = run(dir, "simulate " + quoted(paper()) + " --scenario " + quoted(scenario("s_curve_40m")) +
                                 " --speeds 1e70 --csv traces");
   EXPECT_EQ(huge.exit_code, 2);
   EXPECT_EQ(huge.err, "flcgen: " + scenario("s_curve_40m") +
-                          ": a run at 1e+70 m/s over the path's 40.4071 m takes less than one control period of "
+                          ": a run at 1e+70 m/s over the path's 40.381 m takes less than one control period of "
                           "0.01 s; nothing would be measured\n");
   EXPECT_FALSE(fs::exists(dir.file("traces")));
 }
