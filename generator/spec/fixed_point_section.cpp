@@ -12,7 +12,8 @@ namespace {
 
 QFormat parse_format(const YamlValue& value) {
   const std::string text = value.as_string();
-  static const std::regex pattern("Q([0-9]+)\\.([0-9]+)");
+  // Two digits each, so that std::stoi below cannot overflow: "Q99999999999.0" said only "stoi".
+  static const std::regex pattern("Q([0-9]{1,2})\\.([0-9]{1,2})");
   std::smatch match;
   if (!std::regex_match(text, match, pattern))
     value.fail("expected a 16-bit Q format such as Q2.13, got '" + text + "'");
