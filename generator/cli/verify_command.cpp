@@ -28,11 +28,15 @@ nlohmann::ordered_json metrics_json(const TrackingMetrics& m) {
   return {{"rmse_x_m", m.rmse_x_m}, {"rmse_y_m", m.rmse_y_m}, {"rmse_omega_radps", m.rmse_omega_radps}};
 }
 
-// --report: refused over an input like every output.
-void write_report(const VerifyOptions& options, const nlohmann::ordered_json& report) {
-  OutputSet outputs;
+// --report is refused over an input like every output.
+void add_inputs(OutputSet& outputs, const VerifyOptions& options) {
   outputs.add_input(options.spec_path);
   for (const std::string& path : options.scenario_paths) outputs.add_input(path);
+}
+
+void write_report(const VerifyOptions& options, const nlohmann::ordered_json& report) {
+  OutputSet outputs;
+  add_inputs(outputs, options);
   outputs.add_file(options.report_path, report.dump(2) + "\n");
   outputs.commit();
 }
@@ -69,8 +73,7 @@ int run_verify(const VerifyOptions& options) {
   const Spec spec = load_spec(options.spec_path);
   if (!options.report_path.empty()) {  // refused before the long checks, not after
     OutputSet outputs;
-    outputs.add_input(options.spec_path);
-    for (const std::string& path : options.scenario_paths) outputs.add_input(path);
+    add_inputs(outputs, options);
     outputs.reserve_file(options.report_path);
   }
   const ResolvedModel model = resolve_fixed_point(spec, sha256_hex(read_file(options.spec_path)));
