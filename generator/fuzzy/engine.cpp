@@ -613,4 +613,18 @@ std::vector<double> Engine::aggregate(const double* inputs, int output) const {
   return pass.outputs[static_cast<size_t>(output)].aggregate;
 }
 
+double Engine::weight_cost() const {
+  double memberships = 0.0;
+  for (const CompiledInput& input : inputs_) memberships += static_cast<double>(input.terms.size());
+  // The dense form visits the combinations of active terms: two per input on a partition.
+  if (dense_) return memberships + static_cast<double>(1 << input_count());
+  double rules = 0.0;
+  for (const Rule& rule : compiled_->rules) {
+    rules += static_cast<double>(rule.antecedent.steps.size());
+    for (const Conclusion& conclusion : rule.conclusions)
+      rules += static_cast<double>(compiled_->outputs[static_cast<size_t>(conclusion.output)].samples.size()) + 1.0;
+  }
+  return memberships + rules;
+}
+
 }  // namespace flcgen

@@ -61,6 +61,9 @@ class Engine {
     return evaluate(in);
   }
   EngineState initial_state() const;
+  // About how many memberships and rule tests one evaluation takes, for a caller that bounds its
+  // work before it starts (check's coverage lint).
+  double weight_cost() const;
 
   // Whether some rule concluding on `output` fires at a point (for the coverage lint).
   bool fires(const double* inputs, int output) const;

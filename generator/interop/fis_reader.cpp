@@ -117,11 +117,11 @@ class FisReader {
 
   // The k of "Input<k>", "MF<k>" (1 to 100000), or 0 when the text is not of that form.
   static int numbered(const std::string& text, const std::string& prefix) {
-    if (text.rfind(prefix, 0) != 0 || text.size() == prefix.size() || text.size() > prefix.size() + 6) return 0;
+    if (text.rfind(prefix, 0) != 0 || text.size() == prefix.size() || text.size() > prefix.size() + 7) return 0;
     const std::string digits = text.substr(prefix.size());
     if (digits.find_first_not_of("0123456789") != std::string::npos || digits[0] == '0') return 0;
     const int k = std::stoi(digits);
-    return k <= 100000 ? k : 0;
+    return k <= 1000000 ? k : 0;
   }
 
   void open_section(const std::string& section, const Token& token) {
@@ -138,16 +138,27 @@ class FisReader {
       return;
     }
     for (const char* kind : {"Input", "Output"}) {
-      if (section.rfind(kind, 0) != 0) continue;
-      const int index = numbered(section, kind);
-      if (index == 0)
-        cursor_.fail(token, "section [" + section + "]: expected [" + kind + "<k>] with k from 1 to 100000");
-      auto& variables = std::string(kind) == "Input" ? inputs_ : outputs_;
-      if (variables.count(index)) duplicate();
-      variables[index].header = token;
-      return;
+      const std::string prefix = kind;
+      if (section.rfind(prefix, 0) == 0 && section.size() > prefix.size()) {
+        const std::string digits = section.substr(prefix.size());
+        if (digits.find_first_not_of("0123456789") == std::string::npos && digits[0] != '0') {
+          const int index = checked_index(digits, token, "section [" + section + "]");
+          auto& variables = prefix == "Input" ? inputs_ : outputs_;
+          if (variables.count(index)) duplicate();
+          variables[index].header = token;
+          return;
+        }
+      }
     }
     cursor_.fail(token, "unknown section [" + section + "]; expected System, Input<k>, Output<k> or Rules");
+  }
+
+  // A section's or MF's index (digits only, checked by the caller): at most 1000000, as every
+  // count of the file; std::stoi's own out_of_range said only "stoi".
+  int checked_index(const std::string& digits, const Token& token, const std::string& what) {
+    if (digits.size() > 7 || std::stol(digits) > 1'000'000)
+      cursor_.fail(token, what + ": index " + digits + " is too large; expected at most 1000000");
+    return std::stoi(digits);
   }
 
   TextValue string_value(const std::string& key) {
@@ -254,7 +265,9 @@ class FisReader {
         } else {
           slot = number_value(k);
         }
-      } else if (const int index = numbered(k, "MF"); index > 0) {
+      } else if (k.rfind("MF", 0) == 0 && k.size() > 2 && k.find_first_not_of("0123456789", 2) == std::string::npos &&
+                 k[2] != '0') {
+        const int index = checked_index(k.substr(2), key, k);
         seen(variable.mfs.count(index) > 0);
         MfDraft mf;
         mf.key = key;

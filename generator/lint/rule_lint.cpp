@@ -62,6 +62,18 @@ void lint_coverage(const Spec& spec, std::vector<LintFinding>& findings) {
                             std::to_string(kMaxProbes)));
     return;
   }
+  // The probes times the engine's work per point: with thousands of terms and rules a few probe
+  // points already take minutes.
+  constexpr double kMaxOperations = 2e9;
+  const double operations = static_cast<double>(total) * engine.weight_cost();
+  if (operations > kMaxOperations) {
+    findings.push_back(spec_wide(LintFinding::Severity::kWarning, spec,
+                        "coverage not checked: " + std::to_string(total) + " probe points of " +
+                            std::to_string(static_cast<long long>(engine.weight_cost())) +
+                            " operations each is more than " + std::to_string(static_cast<long long>(kMaxOperations)) +
+                            " operations"));
+    return;
+  }
   const size_t outputs = spec.outputs.size();
   std::vector<size_t> gaps(outputs, 0);
   std::vector<std::string> first_gap(outputs);
@@ -151,16 +163,34 @@ std::vector<double> output_term_values(const OutputVariable& output) {
 }
 
 // Longest subsequence of values that is non-decreasing (direction +1) or non-increasing (-1);
-// returns which positions it keeps (O(n^2): rule lines are short).
+// returns which positions it keeps. Of equally long ones it keeps the one that ends first, each
+// element after the earliest predecessor that is as long: a Fenwick tree over the values' ranks
+// finds that predecessor in O(log n), so a line of tens of thousands of terms is no quadratic
+// wait. A NaN (a set with no area) extends nothing and is extended by nothing.
 std::vector<bool> longest_monotone(const std::vector<double>& values, int direction) {
   const size_t n = values.size();
+  std::vector<double> ranked;
+  for (double v : values)
+    if (v == v) ranked.push_back(v * direction);
+  std::sort(ranked.begin(), ranked.end());
+  ranked.erase(std::unique(ranked.begin(), ranked.end()), ranked.end());
+  // best[r]: the longest run ending at a value of rank <= r so far, and the earliest index that
+  // ends one (stored negated, so that a larger pair is the better one).
+  std::vector<std::pair<int, int>> best(ranked.size() + 1, {0, 1});
   std::vector<int> length(n, 1), previous(n, -1);
-  for (size_t i = 0; i < n; ++i)
-    for (size_t j = 0; j < i; ++j)
-      if ((values[i] - values[j]) * direction >= 0 && length[j] + 1 > length[i]) {
-        length[i] = length[j] + 1;
-        previous[i] = static_cast<int>(j);
-      }
+  for (size_t i = 0; i < n; ++i) {
+    if (values[i] != values[i]) continue;
+    const size_t rank = static_cast<size_t>(std::lower_bound(ranked.begin(), ranked.end(), values[i] * direction) -
+                                            ranked.begin()) + 1;
+    std::pair<int, int> longest{0, 1};
+    for (size_t r = rank; r > 0; r -= r & (~r + 1)) longest = std::max(longest, best[r]);
+    if (longest.first > 0) {
+      length[i] = longest.first + 1;
+      previous[i] = -longest.second;
+    }
+    const std::pair<int, int> entry{length[i], -static_cast<int>(i)};
+    for (size_t r = rank; r < best.size(); r += r & (~r + 1)) best[r] = std::max(best[r], entry);
+  }
   std::vector<bool> kept(n, false);
   int at = static_cast<int>(std::max_element(length.begin(), length.end()) - length.begin());
   for (; at >= 0; at = previous[static_cast<size_t>(at)]) kept[static_cast<size_t>(at)] = true;
@@ -220,7 +250,7 @@ void lint_monotonicity(const Spec& spec, int output_index, std::vector<LintFindi
         if (i != axis)
           where_line += (where_line.empty() ? "" : ", ") + spec.inputs[i].name + " " +
                         spec.inputs[i].terms[static_cast<size_t>(fixed[i])].name;
-      if (where_line.empty()) where_line = "the rule line";
+      const std::string of_line = where_line.empty() ? "" : " of " + where_line;  // one input: the line is the table
 
       std::vector<double> values;
       for (const Cell& c : line) values.push_back(c.value);
@@ -232,18 +262,19 @@ void lint_monotonicity(const Spec& spec, int output_index, std::vector<LintFindi
         for (size_t k = 0; k < line.size(); ++k)
           if (!kept[k])
             reasons[line[k].rule].push_back("along " + along.name + ", the other " + std::to_string(line.size() - 1) +
-                                            " cells of " + where_line + " are " +
+                                            " cells" + of_line + " are " +
                                             (kept_up > kept_down ? "non-decreasing" : "non-increasing"));
+      }
+      int positive = 0, negative = 0;  // counted once per line: per cell it was quadratic in the line
+      for (const Cell& c : line) {
+        positive += sign(c.value) > 0;
+        negative += sign(c.value) < 0;
       }
       for (size_t k = 0; k < line.size(); ++k) {
         const int s = sign(line[k].value);
-        int same = 0, opposite = 0;
-        for (size_t m = 0; m < line.size(); ++m) {
-          if (m == k || sign(line[m].value) == 0) continue;
-          (sign(line[m].value) == s ? same : opposite)++;
-        }
+        const int same = (s > 0 ? positive : negative) - 1, opposite = s > 0 ? negative : positive;
         if (s != 0 && same == 0 && opposite >= 2)
-          reasons[line[k].rule].push_back("every other cell of " + where_line + " turns the other way (" +
+          reasons[line[k].rule].push_back("every other cell" + of_line + " turns the other way (" +
                                           (s > 0 ? "negative" : "positive") + " " + output.name + ")");
       }
 

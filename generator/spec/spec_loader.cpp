@@ -6,6 +6,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 
 #include "common/number_format.hpp"
 #include "common/yaml_reader.hpp"
@@ -321,6 +322,29 @@ void parse_constant_terms(const YamlValue& terms, OutputVariable& output, bool b
   }
 }
 
+// A linear consequent's least and greatest value over the input box, as the engine computes it
+// (sum_i c_i x_i in input order, then + c_0): every product and sum is monotone in each x_i, so
+// the extremes are at corners and these are exactly the engine's. Neither fuzzylite nor MATLAB
+// bounds a linear term by the output's range (a tangent line reaches far outside it where its rule
+// does not fire: fuzzylite's cubic_approximator), but a term near the largest double gave
+// infinities in `eval` once weighed and summed: beyond 1e150 it is an error.
+void check_linear_bounds(const OutputTerm& term, const OutputVariable& output, const std::vector<InputVariable>& inputs) {
+  double lo = 0.0, hi = 0.0;
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    const double at_min = term.coefficients[i] * inputs[i].min, at_max = term.coefficients[i] * inputs[i].max;
+    lo += std::min(at_min, at_max);
+    hi += std::max(at_min, at_max);
+  }
+  lo += term.value;
+  hi += term.value;
+  constexpr double kLargest = 1e150;
+  if (lo >= -kLargest && hi <= kLargest) return;
+  throw SpecError(term.where, "term " + quoted(term.name) + " of output " + quoted(output.name) +
+                                  ": over the inputs' ranges it spans [" + format_number(lo) + ", " + format_number(hi) +
+                                  "]; expected values within +-1e150, which rule strengths can weigh and sum without "
+                                  "overflow");
+}
+
 // `type: linear` and `type: sugeno`: `- {name: A, coefficients: {input: c, ...}, constant: c0}`
 // with a coefficient for every input (0 for an input the term does not depend on), so a file says
 // what it means; `sugeno` also takes `- {name, constant: c}` and `- {name, formula: "..."}`.
@@ -499,11 +523,14 @@ OutputVariable parse_output(const YamlValue& item, const std::vector<InputVariab
       parse_set_terms(terms, output);
   }
   if (output.terms.empty()) terms.fail("expected at least one term");
-  if (output.kind == OutputKind::kSugeno && constants_bounded(semantics, output))
-    for (const OutputTerm& term : output.terms)
-      if (term.form == OutputTerm::Form::kConstant && (term.value < output.min || term.value > output.max))
+  if (output.kind == OutputKind::kSugeno)
+    for (const OutputTerm& term : output.terms) {
+      if (constants_bounded(semantics, output) && term.form == OutputTerm::Form::kConstant &&
+          (term.value < output.min || term.value > output.max))
         throw SpecError(term.where, context + ".terms." + term.name + ": constant " + format_number(term.value) +
                                         " is outside the output's range " + range_text);
+      if (term.form == OutputTerm::Form::kLinear) check_linear_bounds(term, output, inputs);
+    }
   MamdaniKeys keys{reader.optional("defuzzification"), reader.optional("aggregation"), reader.optional("resolution"),
                    reader.optional("sampling")};
   apply_output_keys(output, keys, false);
@@ -630,17 +657,18 @@ std::vector<Rule> parse_rule_matrix(const Spec& spec, const YamlValue& value) {
 
   const YamlValue header_value = reader.required("column_terms");
   std::vector<int> column_of_cell;
+  std::vector<bool> column_seen(columns.terms.size(), false);
   for (const YamlValue& name : header_value.items()) {
     const int term = find_input_term(columns, name, name.as_string());
-    for (int seen : column_of_cell)
-      if (seen == term) name.fail("column term " + quoted(columns.terms[static_cast<size_t>(term)].name) + " appears twice");
+    if (column_seen[static_cast<size_t>(term)])
+      name.fail("column term " + quoted(columns.terms[static_cast<size_t>(term)].name) + " appears twice");
+    column_seen[static_cast<size_t>(term)] = true;
     column_of_cell.push_back(term);
   }
   if (column_of_cell.size() != columns.terms.size()) {
     std::string missing;
     for (size_t t = 0; t < columns.terms.size(); ++t)
-      if (std::find(column_of_cell.begin(), column_of_cell.end(), static_cast<int>(t)) == column_of_cell.end())
-        missing += (missing.empty() ? "" : ", ") + columns.terms[t].name;
+      if (!column_seen[t]) missing += (missing.empty() ? "" : ", ") + columns.terms[t].name;
     header_value.fail("expected all " + std::to_string(columns.terms.size()) + " terms of input " + quoted(columns.name) +
                       " as columns, got " + std::to_string(column_of_cell.size()) + " (missing " + missing + ")");
   }
