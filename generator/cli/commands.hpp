@@ -8,6 +8,8 @@
 
 namespace flcgen {
 
+struct Spec;
+
 struct CheckOptions {
   std::string spec_path;
   bool warnings_are_errors = false;
@@ -21,6 +23,9 @@ struct EvalOptions {
   std::string output_path;  // empty: standard output
 };
 int run_eval(const EvalOptions& options);
+// The points of `eval --points`: a CSV whose header names the spec's inputs; `path` names it in
+// messages. Each point is in the spec's input order.
+std::vector<std::vector<double>> read_points_text(const std::string& text, const std::string& path, const Spec& spec);
 
 struct SimulateOptions {
   std::string spec_path;

@@ -27,9 +27,11 @@ void append_row(std::string& out, const std::vector<double>& x, double y) {
   out += cell;
 }
 
+}  // namespace
+
 // Reads a CSV whose header names the spec's inputs (in any order); extra columns are an error.
-std::vector<std::vector<double>> read_points(const std::string& path, const Spec& spec) {
-  std::istringstream in(read_file(path));
+std::vector<std::vector<double>> read_points_text(const std::string& text, const std::string& path, const Spec& spec) {
+  std::istringstream in(text);
   std::string line;
   int line_number = 0;
   std::vector<int> column_to_input;
@@ -81,14 +83,13 @@ std::vector<std::vector<double>> read_points(const std::string& path, const Spec
   return points;
 }
 
-}  // namespace
-
 int run_eval(const EvalOptions& options) {
   const Spec spec = load_spec(options.spec_path);
   const Engine engine(spec);
   std::string out = header_line(spec);
   if (!options.points_path.empty()) {
-    for (const std::vector<double>& x : read_points(options.points_path, spec)) append_row(out, x, engine.evaluate(x.data()));
+    for (const std::vector<double>& x : read_points_text(read_file(options.points_path), options.points_path, spec))
+      append_row(out, x, engine.evaluate(x.data()));
   } else {
     const int n = options.grid > 0 ? options.grid : 21;
     std::vector<int> pick(spec.inputs.size(), 0);

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 namespace flcgen {
 namespace {
@@ -52,16 +53,30 @@ SourceLocation location_of(const YAML::Node& node, const std::string& file) {
 }
 
 // yaml-cpp's messages name the parser's state; for the common slips, say what the writer did.
-std::string syntax_hint(const std::string& path, const YAML::ParserException& e) {
+// `in` reads the document from its start.
+std::string syntax_hint(std::istream& in, const YAML::ParserException& e) {
   if (e.msg == YAML::ErrorMsg::END_OF_SEQ_FLOW) return " (a '[' before this point is not closed by ']')";
   if (e.msg == YAML::ErrorMsg::END_OF_MAP_FLOW) return " (a '{' before this point is not closed by '}')";
-  std::ifstream in(path);
   std::string line;
   for (int i = 0; i <= e.mark.line; ++i)
     if (!std::getline(in, line)) return "";
   if (line.substr(0, line.find_first_not_of(" \t")).find('\t') != std::string::npos)
     return " (line " + std::to_string(e.mark.line + 1) + " is indented with a tab; YAML allows only spaces)";
   return "";
+}
+
+// The checks on a parsed file, the same whether it came from a file or from text.
+YamlValue single_document(const std::vector<YAML::Node>& documents, const std::string& path) {
+  // YAML::LoadFile would silently drop everything after a '---' line; what follows it is usually
+  // meant to be part of the spec, and reporting it as missing would point at the wrong place.
+  for (size_t i = 1; i < documents.size(); ++i)
+    if (!documents[i].IsNull())
+      throw SpecError(location_of(documents[i], path),
+                      "a second YAML document starts here, after a '---' line; expected the whole file to be one "
+                      "document");
+  const YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+  if (!root.IsMap()) throw SpecError({path, 1, 1}, "expected a mapping at the top level, got " + describe(root));
+  return YamlValue(root, path, "");
 }
 
 }  // namespace
@@ -76,18 +91,21 @@ YamlValue YamlValue::load_file(const std::string& path) {
   } catch (const YAML::BadFile&) {
     throw SpecError({path, 0, 0}, "cannot open file");
   } catch (const YAML::ParserException& e) {
-    throw SpecError({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg + syntax_hint(path, e));
+    std::ifstream in(path);
+    throw SpecError({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg + syntax_hint(in, e));
   }
-  // YAML::LoadFile would silently drop everything after a '---' line; what follows it is usually
-  // meant to be part of the spec, and reporting it as missing would point at the wrong place.
-  for (size_t i = 1; i < documents.size(); ++i)
-    if (!documents[i].IsNull())
-      throw SpecError(location_of(documents[i], path),
-                      "a second YAML document starts here, after a '---' line; expected the whole file to be one "
-                      "document");
-  const YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
-  if (!root.IsMap()) throw SpecError({path, 1, 1}, "expected a mapping at the top level, got " + describe(root));
-  return YamlValue(root, path, "");
+  return single_document(documents, path);
+}
+
+YamlValue YamlValue::load_text(const std::string& text, const std::string& path) {
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::ParserException& e) {
+    std::istringstream in(text);
+    throw SpecError({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg + syntax_hint(in, e));
+  }
+  return single_document(documents, path);
 }
 
 SourceLocation YamlValue::where() const { return location_of(node_, file_); }

@@ -22,6 +22,8 @@ class YamlValue {
 
   // Parses a whole file; syntax errors become SpecErrors with the parser's position.
   static YamlValue load_file(const std::string& path);
+  // The same for a document already in memory; `path` names it in messages.
+  static YamlValue load_text(const std::string& text, const std::string& path);
 
   SourceLocation where() const;
   const std::string& context() const { return context_; }  // e.g. "input 'heading_error'.range"

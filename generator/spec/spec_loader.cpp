@@ -607,8 +607,9 @@ void validate_spec(const Spec& spec) {
                                                   quoted(spec.inputs[j].name) + "; each role may be given once");
 }
 
-Spec load_spec(const std::string& path) {
-  const YamlValue root = YamlValue::load_file(path);
+namespace {
+
+Spec spec_from_document(const YamlValue& root, const std::string& path) {
   const MapReader reader(root, {"flcgen", "name", "prefix", "description", "inputs", "output", "inference", "rules",
                                 "conventions", "robot", "control_period_s", "guidance", "tuning", "fixed_point"});
   Spec spec;
@@ -699,6 +700,14 @@ Spec load_spec(const std::string& path) {
                           "; tune moves the constants of a constant output only (remove tuning.output)");
   }
   return spec;
+}
+
+}  // namespace
+
+Spec load_spec(const std::string& path) { return spec_from_document(YamlValue::load_file(path), path); }
+
+Spec load_spec_text(const std::string& text, const std::string& path) {
+  return spec_from_document(YamlValue::load_text(text, path), path);
 }
 
 }  // namespace flcgen

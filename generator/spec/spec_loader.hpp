@@ -9,6 +9,8 @@
 namespace flcgen {
 
 Spec load_spec(const std::string& path);
+// The same for a spec already in memory; `path` names it in messages and is Spec::source_path.
+Spec load_spec_text(const std::string& text, const std::string& path);
 
 // The semantic checks, on an already built model (the tuner re-checks decoded candidates).
 void validate_spec(const Spec& spec);

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "interop/interop.hpp"
 #include "simulator/path.hpp"
 #include "spec/spec_loader.hpp"
 
@@ -106,6 +107,26 @@ TEST_P(MalformedFile, ReportsTheExpectedMessageAndPlace) {
   ADD_FAILURE() << file.path << " loaded without an error; expected: " << expected.message;
 }
 
+// The text entry points (what the fuzz targets call) report the same message at the same place.
+TEST_P(MalformedFile, TheTextLoaderReportsWhatTheFileLoaderReports) {
+  const CorpusFile& file = GetParam();
+  const Expectation expected = read_expectation(file.path);
+  std::ifstream in(file.path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    if (file.kind == FileKind::kSpec)
+      load_spec_text(text.str(), file.path);
+    else
+      load_scenario_text(text.str(), file.path);
+  } catch (const SpecError& e) {
+    EXPECT_EQ(std::string(e.what()), file.path + ":" + std::to_string(expected.line) + ":" +
+                                         std::to_string(expected.column) + ": " + expected.message);
+    return;
+  }
+  ADD_FAILURE() << file.path << " loaded from text without an error; expected: " << expected.message;
+}
+
 INSTANTIATE_TEST_SUITE_P(spec_errors, MalformedFile, ::testing::ValuesIn(all_corpus_files()));
 
 TEST(spec_errors_corpus, HasThePromisedSize) {
@@ -124,6 +145,32 @@ TEST(spec_errors_corpus, TheFilesTheCasesStartFromAreValid) {
   // The cases of smooth shapes, linear and Mamdani outputs, OR rules start from these.
   for (const char* example : {"gaussian_heading", "sigmoid_linear_or", "mamdani_heading", "mamdani_smooth"})
     EXPECT_NO_THROW(load_spec(kSourceDir + "/specs/examples/" + example + ".yaml")) << example;
+}
+
+// A valid file read from text is the same spec (every field spec_to_yaml writes) and the same path.
+TEST(spec_errors_corpus, TheTextLoadersReadValidFilesAsTheFileLoadersDo) {
+  for (const char* name : {"nguyen_vu_2021", "examples/mamdani_smooth", "examples/sigmoid_linear_or",
+                           "examples/three_input_cross_track"}) {
+    const std::string path = kSourceDir + "/specs/" + name + ".yaml";
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    const Spec from_text = load_spec_text(text.str(), path);
+    EXPECT_EQ(from_text.source_path, path);
+    EXPECT_EQ(interop::spec_to_yaml(from_text), interop::spec_to_yaml(load_spec(path))) << name;
+  }
+  const std::string path = kSourceDir + "/specs/scenarios/s_curve_40m.yaml";
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  const Scenario from_text = load_scenario_text(text.str(), path), from_file = load_scenario(path);
+  EXPECT_EQ(from_text.name, from_file.name);
+  ASSERT_EQ(from_text.path.segments().size(), from_file.path.segments().size());
+  EXPECT_EQ(from_text.path.length_m(), from_file.path.length_m());
+  for (size_t k = 0; k < from_file.path.segments().size(); ++k) {
+    EXPECT_EQ(from_text.path.segments()[k].start_heading_rad, from_file.path.segments()[k].start_heading_rad);
+    EXPECT_EQ(from_text.path.segments()[k].curvature_per_m, from_file.path.segments()[k].curvature_per_m);
+  }
 }
 
 struct CommandResult {

@@ -79,8 +79,9 @@ double positive_number(const MapReader& reader, const char* key) {
 
 }  // namespace
 
-Scenario load_scenario(const std::string& file) {
-  const YamlValue root = YamlValue::load_file(file);
+namespace {
+
+Scenario scenario_from_document(const YamlValue& root, const std::string& file) {
   const MapReader reader(root, {"name", "description", "start", "segments"});
   Scenario scenario;
   scenario.source_path = file;
@@ -133,6 +134,14 @@ Scenario load_scenario(const std::string& file) {
   if (segments.empty()) list.fail("expected at least one segment");
   scenario.path = ReferencePath(std::move(segments));
   return scenario;
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path) { return scenario_from_document(YamlValue::load_file(path), path); }
+
+Scenario load_scenario_text(const std::string& text, const std::string& path) {
+  return scenario_from_document(YamlValue::load_text(text, path), path);
 }
 
 }  // namespace flcgen

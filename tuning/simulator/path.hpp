@@ -72,5 +72,7 @@ struct Scenario {
 };
 
 Scenario load_scenario(const std::string& path);
+// The same for a scenario already in memory; `path` names it in messages.
+Scenario load_scenario_text(const std::string& text, const std::string& path);
 
 }  // namespace flcgen
