@@ -1,6 +1,8 @@
 #include "spec/fixed_point_section.hpp"
 
-#include <regex>
+#include <algorithm>
+#include <charconv>
+#include <string_view>
 
 #include "common/yaml_reader.hpp"
 
@@ -10,14 +12,27 @@ std::string QFormat::name() const { return "Q" + std::to_string(integer_bits) + 
 
 namespace {
 
+bool all_digits(std::string_view text) {
+  return !text.empty() && std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// The bit count, or -1 when it does not fit an int (then it is no 16-bit format either).
+int bit_count(std::string_view digits) {
+  int bits = 0;
+  const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), bits);
+  return error == std::errc() && end == digits.data() + digits.size() ? bits : -1;
+}
+
+// "Q<integer bits>.<fraction bits>", digits only.
 QFormat parse_format(const YamlValue& value) {
   const std::string text = value.as_string();
-  static const std::regex pattern("Q([0-9]+)\\.([0-9]+)");
-  std::smatch match;
-  if (!std::regex_match(text, match, pattern))
+  const size_t dot = text.find('.');
+  const std::string_view whole(text);
+  if (text.empty() || text[0] != 'Q' || dot == std::string::npos || !all_digits(whole.substr(1, dot - 1)) ||
+      !all_digits(whole.substr(dot + 1)))
     value.fail("expected a 16-bit Q format such as Q2.13, got '" + text + "'");
-  QFormat format{std::stoi(match[1]), std::stoi(match[2])};
-  if (format.integer_bits + format.fraction_bits != 15)
+  const QFormat format{bit_count(whole.substr(1, dot - 1)), bit_count(whole.substr(dot + 1))};
+  if (format.integer_bits < 0 || format.fraction_bits < 0 || format.integer_bits + format.fraction_bits != 15)
     value.fail("expected integer and fraction bits that add up to 15 (16-bit signed), got '" + text + "'");
   return format;
 }
