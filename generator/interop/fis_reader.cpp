@@ -1,6 +1,7 @@
 // MATLAB / Octave .fis: [System], [Input<k>], [Output1] and [Rules] sections of `Key=value` lines.
 // The mapping onto flcgen's model is in docs/interop.md.
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -26,6 +27,16 @@ constexpr FisShape kFisShapes[] = {
     {"zmf", Shape::kZShape, {0, 1, 0, 0}},               {"smf", Shape::kSShape, {0, 1, 0, 0}},
     {"pimf", Shape::kPiShape, {0, 1, 2, 3}},
 };
+
+// The k of [Input<k>], [Output<k>] and MF<k>: digits, no leading zero. Past kMaxIndex (which also
+// bounds NumInputs, NumMFs, ...) it is an error at the token rather than std::stoi's out_of_range.
+constexpr int kMaxIndex = 1'000'000;
+std::optional<int> index_of(const std::string& digits) {
+  int index = 0;
+  const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), index);
+  if (error != std::errc() || end != digits.data() + digits.size() || index > kMaxIndex) return std::nullopt;
+  return index;
+}
 
 // A value and the token where it starts, for messages.
 struct TextValue {
@@ -110,7 +121,11 @@ class FisReader {
       if (section.rfind(prefix, 0) == 0 && section.size() > prefix.size()) {
         const std::string digits = section.substr(prefix.size());
         if (digits.find_first_not_of("0123456789") == std::string::npos && digits[0] != '0') {
-          const int index = std::stoi(digits);
+          const std::optional<int> parsed = index_of(digits);
+          if (!parsed)
+            cursor_.fail(token, "section [" + section + "]: index " + digits + " is too large; expected at most " +
+                                    std::to_string(kMaxIndex));
+          const int index = *parsed;
           auto& variables = prefix == "Input" ? inputs_ : outputs_;
           if (variables.count(index)) duplicate();
           variables[index].header = token;
@@ -180,7 +195,7 @@ class FisReader {
       }
     } else {
       const bool input = section.rfind("Input", 0) == 0;
-      VariableDraft& variable = (input ? inputs_ : outputs_)[std::stoi(section.substr(input ? 5 : 6))];
+      VariableDraft& variable = (input ? inputs_ : outputs_)[*index_of(section.substr(input ? 5 : 6))];  // checked by open_section
       const std::string& k = key.text;
       if (k == "Name") {
         seen(variable.name.has_value());
@@ -201,7 +216,10 @@ class FisReader {
         variable.num_mfs = NumberValue{token, static_cast<double>(integer_value(k))};
       } else if (k.rfind("MF", 0) == 0 && k.size() > 2 && k.find_first_not_of("0123456789", 2) == std::string::npos &&
                  k[2] != '0') {
-        const int index = std::stoi(k.substr(2));
+        const std::optional<int> parsed = index_of(k.substr(2));
+        if (!parsed)
+          cursor_.fail(key, k + ": index " + k.substr(2) + " is too large; expected at most " + std::to_string(kMaxIndex));
+        const int index = *parsed;
         seen(variable.mfs.count(index) > 0);
         MfDraft mf;
         mf.key = key;
