@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
+
+#include <yaml-cpp/eventhandler.h>
 
 namespace flcgen {
 namespace {
@@ -65,16 +69,80 @@ std::string syntax_hint(std::istream& in, const YAML::ParserException& e) {
   return "";
 }
 
-// The checks on a parsed file, the same whether it came from a file or from text.
-YamlValue single_document(const std::vector<YAML::Node>& documents, const std::string& path) {
-  // YAML::LoadFile would silently drop everything after a '---' line; what follows it is usually
-  // meant to be part of the spec, and reporting it as missing would point at the wrong place.
-  for (size_t i = 1; i < documents.size(); ++i)
-    if (!documents[i].IsNull())
-      throw SpecError(location_of(documents[i], path),
-                      "a second YAML document starts here, after a '---' line; expected the whole file to be one "
-                      "document");
-  const YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+// Where each document's node starts and whether it is empty, for the walk in parse_document.
+class DocumentRoots : public YAML::EventHandler {
+ public:
+  std::optional<YAML::Mark> mark;  // of the current document's node
+  bool empty = false;
+
+  void OnDocumentStart(const YAML::Mark&) override { mark.reset(); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& at, YAML::anchor_t) override { root(at, true); }
+  void OnAlias(const YAML::Mark& at, YAML::anchor_t) override { root(at, false); }
+  void OnScalar(const YAML::Mark& at, const std::string&, YAML::anchor_t, const std::string&) override {
+    root(at, false);
+  }
+  void OnSequenceStart(const YAML::Mark& at, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    root(at, false);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& at, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    root(at, false);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void root(const YAML::Mark& at, bool is_empty) {
+    if (mark) return;
+    mark = at;
+    empty = is_empty;
+  }
+};
+
+std::string character_at(const std::string& text, int pos) {
+  if (pos < 0 || static_cast<size_t>(pos) >= text.size()) return "the end of the file";
+  const unsigned char c = static_cast<unsigned char>(text[static_cast<size_t>(pos)]);
+  if (c >= 0x20 && c < 0x7f) return std::string("'") + static_cast<char>(c) + "'";
+  char hex[8];
+  std::snprintf(hex, sizeof hex, "0x%02X", c);
+  return std::string("the byte ") + hex;
+}
+
+// The one document of a file, as a mapping.
+//
+// The documents after the first are walked event by event rather than with YAML::LoadAll, which
+// in yaml-cpp 0.7 loops for ever, allocating, where a ',' stands in place of a document's node
+// (the parser reports an empty document and does not consume the token; fixed upstream in
+// jbeder/yaml-cpp#1319). A second empty document at the same place is that loop: a syntax error.
+YamlValue parse_document(const std::string& text, const std::string& path) {
+  YAML::Node root;
+  try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentRoots roots;
+    std::optional<int> last_empty_at;
+    for (int index = 0; parser.HandleNextDocument(roots); ++index) {
+      if (!roots.mark) continue;
+      const YAML::Mark at = *roots.mark;
+      if (roots.empty) {
+        if (last_empty_at == at.pos)
+          throw SpecError({path, at.line + 1, at.column + 1}, "YAML syntax error: unexpected " + character_at(text, at.pos));
+        last_empty_at = at.pos;
+        continue;
+      }
+      last_empty_at.reset();
+      // YAML::Load would silently drop everything after a '---' line; what follows it is usually
+      // meant to be part of the spec, and reporting it as missing would point at the wrong place.
+      if (index > 0)
+        throw SpecError({path, at.line + 1, at.column + 1},
+                        "a second YAML document starts here, after a '---' line; expected the whole file to be one "
+                        "document");
+    }
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    std::istringstream in(text);
+    throw SpecError({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg + syntax_hint(in, e));
+  }
   if (!root.IsMap()) throw SpecError({path, 1, 1}, "expected a mapping at the top level, got " + describe(root));
   return YamlValue(root, path, "");
 }
@@ -85,28 +153,14 @@ YamlValue::YamlValue(YAML::Node node, std::string file, std::string context)
     : node_(std::move(node)), file_(std::move(file)), context_(std::move(context)) {}
 
 YamlValue YamlValue::load_file(const std::string& path) {
-  std::vector<YAML::Node> documents;
-  try {
-    documents = YAML::LoadAllFromFile(path);
-  } catch (const YAML::BadFile&) {
-    throw SpecError({path, 0, 0}, "cannot open file");
-  } catch (const YAML::ParserException& e) {
-    std::ifstream in(path);
-    throw SpecError({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg + syntax_hint(in, e));
-  }
-  return single_document(documents, path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SpecError({path, 0, 0}, "cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_document(text.str(), path);
 }
 
-YamlValue YamlValue::load_text(const std::string& text, const std::string& path) {
-  std::vector<YAML::Node> documents;
-  try {
-    documents = YAML::LoadAll(text);
-  } catch (const YAML::ParserException& e) {
-    std::istringstream in(text);
-    throw SpecError({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg + syntax_hint(in, e));
-  }
-  return single_document(documents, path);
-}
+YamlValue YamlValue::load_text(const std::string& text, const std::string& path) { return parse_document(text, path); }
 
 SourceLocation YamlValue::where() const { return location_of(node_, file_); }
 
