@@ -139,6 +139,40 @@ bool is_partition(const InputVariable& input) {
   return true;
 }
 
+// With partitions and product AND a rule's strength is the product of the degrees it tests, and
+// the strengths sum to 1 everywhere (so the weighted average, and the weighted sum, are
+// multilinear between the breakpoints) exactly when every combination of input terms is tested
+// by one rule: a rule that leaves an input out tests each of that input's terms. A combination no
+// rule tests makes the sum of strengths vary (and the default appear where it is 0); one tested
+// twice counts twice.
+bool each_term_combination_in_one_rule(const Spec& spec) {
+  constexpr size_t kMaxCombinations = 1 << 20;  // more than any table the generator would build
+  size_t combinations = 1;
+  for (const InputVariable& input : spec.inputs) {
+    combinations *= input.terms.size();
+    if (combinations > kMaxCombinations) return false;
+  }
+  std::vector<int> rules_per_combination(combinations, 0);
+  for (const Rule& rule : spec.rules) {
+    std::vector<size_t> pick(spec.inputs.size(), 0);  // over the terms of the inputs the rule leaves out
+    for (;;) {
+      size_t index = 0;
+      for (size_t i = 0; i < spec.inputs.size(); ++i) {
+        const int tested = rule.antecedent[i];
+        index = index * spec.inputs[i].terms.size() + (tested == Rule::kAnyTerm ? pick[i] : static_cast<size_t>(tested));
+      }
+      ++rules_per_combination[index];
+      size_t i = spec.inputs.size();
+      while (i > 0 && (rule.antecedent[i - 1] != Rule::kAnyTerm || ++pick[i - 1] == spec.inputs[i - 1].terms.size())) {
+        pick[i - 1] = 0;
+        --i;
+      }
+      if (i == 0) break;
+    }
+  }
+  return std::all_of(rules_per_combination.begin(), rules_per_combination.end(), [](int n) { return n == 1; });
+}
+
 void fill_table(ResolvedModel& model) {
   const Engine engine(model.quantized_spec);
   size_t size = 1;
@@ -316,10 +350,12 @@ ResolvedModel resolve_fixed_point(const Spec& spec, const std::string& spec_sha2
     model.axes.push_back(axis);
   }
 
-  // Multilinear between the breakpoints: constant consequents, product AND rules, partitions.
+  // Multilinear between the breakpoints: constant consequents, product AND rules, partitions, and
+  // each combination of terms in one rule.
   bool exact = spec.inference.and_operator == AndOperator::kProduct && spec.output.kind == OutputKind::kConstant;
   for (const Rule& rule : spec.rules) exact = exact && rule.connective == Connective::kAnd;
   for (const InputVariable& input : spec.inputs) exact = exact && is_partition(input);
+  exact = exact && each_term_combination_in_one_rule(spec);
   std::vector<std::set<std::int32_t>> knot_codes;
   for (size_t i = 0; i < model.axes.size(); ++i) knot_codes.push_back(breakpoint_codes(model.axes[i], spec.inputs[i]));
   const auto use_knots = [&] {

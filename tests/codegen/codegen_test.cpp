@@ -316,6 +316,37 @@ TEST_P(RefinedKnots, MeetTheToleranceTheSpecAsks) {
 INSTANTIATE_TEST_SUITE_P(Specs, RefinedKnots,
                          ::testing::Values("specs/examples/shoulders_rule_list.yaml", "specs/examples/one_input_heading.yaml"));
 
+// The paper's table with a rule on top that tests one input only, and with a cell left out: still
+// product AND over partitions with constant outputs, but the strengths no longer sum to 1, so
+// the surface is not multilinear between the breakpoints and a knots table there is not exact.
+// `auto` used to call it exact and emit it unchecked, 1229 and 6311 LSB off (the fixed-point
+// property test found such tables); now it searches for a table within the tolerance, and where
+// none exists (the missing cell leaves a point where no rule fires, and a jump to the default)
+// it refuses with what it tried.
+TEST(ExactKnots, NeedEveryCombinationOfTermsInExactlyOneRule) {
+  const Spec paper = load_spec(test_support::paper_spec_path());
+  EXPECT_EQ(resolve_fixed_point(paper, "0").grid_reason.rfind("auto: product AND over partitions", 0), 0u);
+  constexpr size_t kZeroHeadingMediumSpeed = 22;  // the rule of cell (Z, M)
+  Spec overlapping = paper, missing_cell = paper;
+  Rule heading_only = paper.rules[kZeroHeadingMediumSpeed];
+  heading_only.antecedent[1] = Rule::kAnyTerm;  // Z, whatever the velocity
+  overlapping.rules.push_back(heading_only);
+  missing_cell.rules.erase(missing_cell.rules.begin() + kZeroHeadingMediumSpeed);
+  for (Spec* spec : {&overlapping, &missing_cell}) {
+    spec->fixed_point->tolerance_lsb = 16;
+    spec->fixed_point->max_table_bytes = 8192;
+  }
+  const ResolvedModel model = resolve_fixed_point(overlapping, "0");
+  EXPECT_NE(model.grid_reason.find("refined knots"), std::string::npos) << model.grid_reason;
+  EXPECT_LE(independent_worst_lsb(overlapping, model), 16.0) << model.grid_reason;
+  try {
+    resolve_fixed_point(missing_cell, "0");
+    ADD_FAILURE() << "a table with a jump to the default was accepted";
+  } catch (const SpecError& e) {
+    EXPECT_NE(e.message().find("no lookup table meets the tolerance of 16 LSB"), std::string::npos) << e.what();
+  }
+}
+
 // Smooth terms and Mamdani inference: `generate` samples the engine, so `grid: auto` refines the
 // knots of these too until the table meets the spec's own tolerance (their fixed_point sections),
 // and the emitted C is the host model on every input pair.
