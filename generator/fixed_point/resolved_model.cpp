@@ -354,7 +354,8 @@ ResolvedModel resolve_fixed_point(const Spec& spec, const std::string& spec_sha2
   // each combination of terms in one rule.
   bool exact = spec.inference.and_operator == AndOperator::kProduct && spec.output.kind == OutputKind::kConstant;
   for (const Rule& rule : spec.rules) exact = exact && rule.connective == Connective::kAnd;
-  for (const InputVariable& input : spec.inputs) exact = exact && is_partition(input);
+  // On the quantized terms: two peaks closer than a code fall onto one, where the degrees then sum to 2.
+  for (const InputVariable& input : model.quantized_spec.inputs) exact = exact && is_partition(input);
   exact = exact && each_term_combination_in_one_rule(spec);
   std::vector<std::set<std::int32_t>> knot_codes;
   for (size_t i = 0; i < model.axes.size(); ++i) knot_codes.push_back(breakpoint_codes(model.axes[i], spec.inputs[i]));

@@ -347,6 +347,25 @@ TEST(ExactKnots, NeedEveryCombinationOfTermsInExactlyOneRule) {
   }
 }
 
+// Velocity peaks 0.9 and 0.90001 m/s are a partition as written and one code (Q1.14) once
+// quantized, where F and VF are then both 1: the quantized terms are no partition, and `auto`
+// must not call the knots table exact (it did, on the terms as written).
+TEST(ExactKnots, NeedAPartitionAfterQuantization) {
+  Spec spec = load_spec(test_support::paper_spec_path());
+  Term& fast = spec.inputs[1].terms[3];
+  Term& very_fast = spec.inputs[1].terms[4];
+  ASSERT_EQ(fast.name, "F");
+  fast.points[2] = very_fast.points[1] = 0.90001;
+  spec.fixed_point->tolerance_lsb = 16;
+  try {
+    const ResolvedModel model = resolve_fixed_point(spec, "0");
+    EXPECT_NE(model.grid_reason.rfind("auto: product AND over partitions", 0), 0u) << model.grid_reason;
+    EXPECT_LE(independent_worst_lsb(spec, model), 16.0) << model.grid_reason;
+  } catch (const SpecError& e) {
+    EXPECT_NE(e.message().find("no lookup table meets the tolerance"), std::string::npos) << e.what();
+  }
+}
+
 // Smooth terms and Mamdani inference: `generate` samples the engine, so `grid: auto` refines the
 // knots of these too until the table meets the spec's own tolerance (their fixed_point sections),
 // and the emitted C is the host model on every input pair.
