@@ -1,6 +1,7 @@
 #include "fuzzy/engine.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "fuzzy/membership.hpp"
 
@@ -17,6 +18,10 @@ double nan_max(double w, double mu) { return mu != mu ? mu : std::max(w, mu); }
 Engine::Engine(const Spec& spec)
     : and_operator_(spec.inference.and_operator),
       default_value_(spec.output.default_value),
+      // Constants lie in the range, so their weighted average does too, but for the rounding of
+      // the sums: 5 + 2 ulp at the paper's VBR limit. Linear consequents are not bounded by it.
+      average_min_(spec.output.kind == OutputKind::kConstant ? spec.output.min : -HUGE_VAL),
+      average_max_(spec.output.kind == OutputKind::kConstant ? spec.output.max : HUGE_VAL),
       weighted_average_(spec.output.kind != OutputKind::kMamdani &&
                         spec.inference.defuzzifier == Defuzzifier::kWeightedAverage),
       or_operator_(spec.inference.or_operator),
@@ -285,7 +290,7 @@ double Engine::evaluate(const double* inputs) const {
   const Sums s = sums(inputs);
   if (s.weight != s.weight) return s.weight;  // NaN input
   if (s.weight == 0.0) return default_value_;
-  return s.weighted / s.weight;
+  return std::clamp(s.weighted / s.weight, average_min_, average_max_);
 }
 
 double Engine::total_weight(const double* inputs) const {

@@ -4,7 +4,9 @@
 //   y = sum_r w_r z_r / sum_r w_r   (weighted_average)   or   y = sum_r w_r z_r   (weighted_sum)
 // with w_r = AND_i mu_{r,i}(x_i) (AND = min or product) for an `if` rule and OR_i mu_{r,i}(x_i)
 // (OR = max or probabilistic a + b - ab) for an `if_any` rule, and z_r the rule's constant or
-// its linear function sum_i c_i x_i + c_0 of the (clamped) inputs.
+// its linear function sum_i c_i x_i + c_0 of the (clamped) inputs. The weighted average of
+// constants is clamped to the output's range, which it leaves only by the rounding of the sums
+// (by a few ulp at the limits).
 //
 // Mamdani: each rule's strength w_r cuts its output set, min(w_r, mu(y)) or w_r mu(y); the cut sets
 // are aggregated (max, or the unbounded sum) at `resolution` samples of the output range (midpoints
@@ -73,6 +75,7 @@ class Engine {
   std::vector<CompiledInput> inputs_;
   AndOperator and_operator_;
   double default_value_;
+  double average_min_, average_max_;  // the weighted average's bounds: the range for constants
   // Dense form, when every combination of input terms has exactly one AND rule with a constant
   // consequent: the consequent of combination (t_0, ..., t_n) is dense_table_[sum t_i * stride_i].
   bool dense_ = false;

@@ -203,6 +203,24 @@ TEST(EnginePaper, InputsBeyondTheRangeGiveTheRangeLimitsOutput) {
   EXPECT_EQ(engine.evaluate(-0.6, 1.4), 3.0);    // L, VF: the velocity shoulder is flat above 1.2
 }
 
+// A weighted average of constants inside [-5, 5] is inside [-5, 5], but the rounded sums were not
+// always: at heading -pi and 0.3495 m/s only 5 rad/s cells fire and the average came out as
+// 5 + 1 ulp, and 33,027 points of a 1001 x 1001 grid left the range by 1 or 2 ulp (the
+// property test over random specs found it). The average is clamped to the range now.
+TEST(EnginePaper, TheWeightedAverageStaysInsideTheOutputRange) {
+  const Engine engine(paper_spec());
+  EXPECT_EQ(engine.evaluate(-kPi, 0.3495), 5.0);
+  long outside = 0, at_limits = 0;
+  for (int i = 0; i <= 1000; ++i)
+    for (int j = 0; j <= 1000; ++j) {
+      const double y = engine.evaluate(-kPi + 2 * kPi * i / 1000, 1.5 * j / 1000);
+      outside += y < -5.0 || y > 5.0;
+      at_limits += y == -5.0 || y == 5.0;
+    }
+  EXPECT_EQ(outside, 0);
+  EXPECT_GT(at_limits, 33'027);  // the clamped points and those that were exact already
+}
+
 TEST(EngineSmall, MinAndProductAnd) {
   TempDir dir;
   const Engine product(load_small(dir, "product", kSmallMatrix));
