@@ -26,7 +26,7 @@ function(flcgen_add_test name)
 endfunction()
 
 include(GoogleTest)
-foreach(area unit spec_errors oracle interop simulator cli codegen tuning target firmware fpga)
+foreach(area unit property spec_errors oracle interop simulator cli codegen tuning target firmware fpga)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
