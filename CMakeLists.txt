@@ -11,6 +11,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(FlcgenWarnings)
+include(FlcgenSanitizers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
@@ -120,6 +121,10 @@ add_executable(flcgen
 target_link_libraries(flcgen PRIVATE flcgen_core)
 target_include_directories(flcgen PRIVATE generator)
 flcgen_strict_warnings(flcgen)
+
+if(FLCGEN_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

@@ -12,6 +12,9 @@ packages=(
   nlohmann-json3-dev libssl-dev gnuplot-nox cppcheck
   octave octave-fuzzy-logic-toolkit
   verilator iverilog yosys nextpnr-ice40 fpga-icestorm
+  # clang with libFuzzer and its sanitizer runtimes (scripts/fuzz.sh, scripts/sanitize.sh); the
+  # fuzzylite package ships the example controllers that seed the interop fuzzers.
+  clang-14 libclang-rt-14-dev fuzzylite
 )
 
 missing=()
