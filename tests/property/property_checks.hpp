@@ -131,7 +131,9 @@ inline void check_engine(std::uint64_t seed, const Spec& spec, const std::string
   const Engine engine(spec);
   Random r(seed ^ 0x5eedu);
   const bool bounded = output_bounded_by_range(spec);
-  const auto [lo, hi] = bounded ? std::pair<double, double>{spec.output.min, spec.output.max} : sugeno_bound(spec);
+  const std::pair<double, double> bound = bounded ? std::pair<double, double>{spec.output.min, spec.output.max}
+                                                  : sugeno_bound(spec);
+  const double lo = bound.first, hi = bound.second;  // clang 14 cannot capture structured bindings
   const size_t n = spec.inputs.size();
   std::vector<std::vector<double>> axis_probes;
   for (const InputVariable& input : spec.inputs) axis_probes.push_back(probes(input, r));
@@ -197,7 +199,9 @@ inline const ReferencePath& property_path() {
 inline void check_simulation(std::uint64_t seed, const Spec& spec, const std::string& yaml, Tally& tally) {
   const Engine engine(spec);
   const bool bounded = output_bounded_by_range(spec);
-  const auto [lo, hi] = bounded ? std::pair<double, double>{spec.output.min, spec.output.max} : sugeno_bound(spec);
+  const std::pair<double, double> bound = bounded ? std::pair<double, double>{spec.output.min, spec.output.max}
+                                                  : sugeno_bound(spec);
+  const double lo = bound.first, hi = bound.second;  // clang 14 cannot capture structured bindings
   int failures = 0;
   const auto controller = [&](const double* inputs) {
     const double y = engine.evaluate(inputs);
