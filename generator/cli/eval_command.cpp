@@ -56,10 +56,13 @@ std::string trimmed(const std::string& cell) {
   return cell.substr(first, cell.find_last_not_of(" \t") - first + 1);
 }
 
+}  // namespace
+
 // Reads a CSV whose header names the spec's inputs (in any order); extra columns are an error.
 // A UTF-8 byte order mark before the header is skipped, as the YAML reader skips it.
-std::vector<std::vector<double>> read_points(const std::string& path, const Spec& spec) {
-  std::string text = read_file(path);
+std::vector<std::vector<double>> read_points_text(const std::string& file_text, const std::string& path,
+                                                  const Spec& spec) {
+  std::string text = file_text;
   if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
   std::istringstream in(text);
   std::string line;
@@ -118,8 +121,6 @@ std::vector<std::vector<double>> read_points(const std::string& path, const Spec
   return points;
 }
 
-}  // namespace
-
 int run_eval(const EvalOptions& options) {
   const Spec spec = load_spec(options.spec_path);
   const Engine engine(spec);
@@ -134,7 +135,7 @@ int run_eval(const EvalOptions& options) {
   EngineState state = engine.initial_state();
   std::vector<double> y(spec.outputs.size());
   if (!options.points_path.empty()) {
-    for (const std::vector<double>& x : read_points(options.points_path, spec)) {
+    for (const std::vector<double>& x : read_points_text(read_file(options.points_path), options.points_path, spec)) {
       engine.evaluate(x.data(), y.data(), &state);
       append_row(out, x, y);
     }

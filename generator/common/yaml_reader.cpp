@@ -4,9 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <optional>
 #include <sstream>
+
+#include <yaml-cpp/eventhandler.h>
 
 #include "common/atomic_file.hpp"
 
@@ -56,16 +60,94 @@ SourceLocation location_of(const YAML::Node& node, const std::string& file) {
 }
 
 // yaml-cpp's messages name the parser's state; for the common slips, say what the writer did.
-std::string syntax_hint(const std::string& text, const YAML::ParserException& e) {
+// `in` reads the document from its start.
+std::string syntax_hint(std::istream& in, const YAML::ParserException& e) {
   if (e.msg == YAML::ErrorMsg::END_OF_SEQ_FLOW) return " (a '[' before this point is not closed by ']')";
   if (e.msg == YAML::ErrorMsg::END_OF_MAP_FLOW) return " (a '{' before this point is not closed by '}')";
-  std::istringstream in(text);
   std::string line;
   for (int i = 0; i <= e.mark.line; ++i)
     if (!std::getline(in, line)) return "";
   if (line.substr(0, line.find_first_not_of(" \t")).find('\t') != std::string::npos)
     return " (line " + std::to_string(e.mark.line + 1) + " is indented with a tab; YAML allows only spaces)";
   return "";
+}
+
+// Where each document's node starts and whether it is empty, for the walk in parse_document.
+class DocumentRoots : public YAML::EventHandler {
+ public:
+  std::optional<YAML::Mark> mark;  // of the current document's node
+  bool empty = false;
+
+  void OnDocumentStart(const YAML::Mark&) override { mark.reset(); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& at, YAML::anchor_t) override { root(at, true); }
+  void OnAlias(const YAML::Mark& at, YAML::anchor_t) override { root(at, false); }
+  void OnScalar(const YAML::Mark& at, const std::string&, YAML::anchor_t, const std::string&) override {
+    root(at, false);
+  }
+  void OnSequenceStart(const YAML::Mark& at, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    root(at, false);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& at, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    root(at, false);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void root(const YAML::Mark& at, bool is_empty) {
+    if (mark) return;
+    mark = at;
+    empty = is_empty;
+  }
+};
+
+std::string character_at(const std::string& text, int pos) {
+  if (pos < 0 || static_cast<size_t>(pos) >= text.size()) return "the end of the file";
+  const unsigned char c = static_cast<unsigned char>(text[static_cast<size_t>(pos)]);
+  if (c >= 0x20 && c < 0x7f) return std::string("'") + static_cast<char>(c) + "'";
+  char hex[8];
+  std::snprintf(hex, sizeof hex, "0x%02X", c);
+  return std::string("the byte ") + hex;
+}
+
+// The one document of a file, as a mapping.
+//
+// The documents after the first are walked event by event rather than with YAML::LoadAll, which
+// in yaml-cpp 0.7 loops for ever, allocating, where a ',' stands in place of a document's node
+// (the parser reports an empty document and does not consume the token; fixed upstream in
+// jbeder/yaml-cpp#1319). A second empty document at the same place is that loop: a syntax error.
+YamlValue parse_document(const std::string& text, const std::string& path) {
+  YAML::Node root;
+  try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentRoots roots;
+    std::optional<int> last_empty_at;
+    for (int index = 0; parser.HandleNextDocument(roots); ++index) {
+      if (!roots.mark) continue;
+      const YAML::Mark at = *roots.mark;
+      if (roots.empty) {
+        if (last_empty_at == at.pos)
+          throw SpecError({path, at.line + 1, at.column + 1}, "YAML syntax error: unexpected " + character_at(text, at.pos));
+        last_empty_at = at.pos;
+        continue;
+      }
+      last_empty_at.reset();
+      // YAML::Load would silently drop everything after a '---' line; what follows it is usually
+      // meant to be part of the spec, and reporting it as missing would point at the wrong place.
+      if (index > 0)
+        throw SpecError({path, at.line + 1, at.column + 1},
+                        "a second YAML document starts here, after a '---' line; expected the whole file to be one "
+                        "document");
+    }
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    std::istringstream in(text);
+    throw SpecError({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg + syntax_hint(in, e));
+  }
+  if (!root.IsMap()) throw SpecError({path, 1, 1}, "expected a mapping at the top level, got " + describe(root));
+  return YamlValue(root, path, "");
 }
 
 }  // namespace
@@ -76,24 +158,10 @@ YamlValue::YamlValue(YAML::Node node, std::string file, std::string context)
 YamlValue YamlValue::load_file(const std::string& path) {
   // Read here rather than by yaml-cpp, so that a folder or a device is refused with its path
   // instead of read forever (/dev/zero) or failing without one.
-  const std::string text = read_file(path);
-  std::vector<YAML::Node> documents;
-  try {
-    documents = YAML::LoadAll(text);
-  } catch (const YAML::ParserException& e) {
-    throw SpecError({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg + syntax_hint(text, e));
-  }
-  // YAML::LoadFile would silently drop everything after a '---' line; what follows it is usually
-  // meant to be part of the spec, and reporting it as missing would point at the wrong place.
-  for (size_t i = 1; i < documents.size(); ++i)
-    if (!documents[i].IsNull())
-      throw SpecError(location_of(documents[i], path),
-                      "a second YAML document starts here, after a '---' line; expected the whole file to be one "
-                      "document");
-  const YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
-  if (!root.IsMap()) throw SpecError({path, 1, 1}, "expected a mapping at the top level, got " + describe(root));
-  return YamlValue(root, path, "");
+  return parse_document(read_file(path), path);
 }
+
+YamlValue YamlValue::load_text(const std::string& text, const std::string& path) { return parse_document(text, path); }
 
 SourceLocation YamlValue::where() const { return location_of(node_, file_); }
 

@@ -131,6 +131,10 @@ Engine::Engine(const Spec& spec) : outputs_(spec.outputs) {
         dense_table_[index] = output.terms[static_cast<size_t>(rule.conclusions[0].term)].value;
       }
       dense_ = unique;
+      if (dense_) {
+        average_min_ = *std::min_element(dense_table_.begin(), dense_table_.end());
+        average_max_ = *std::max_element(dense_table_.begin(), dense_table_.end());
+      }
     }
   }
   compiled_ = std::move(compiled);
@@ -146,6 +150,8 @@ Engine::Engine(const Engine& other)
       weighted_average_(other.weighted_average_),
       dense_table_(other.dense_table_),
       stride_(other.stride_),
+      average_min_(other.average_min_),
+      average_max_(other.average_max_),
       outputs_(other.outputs_),
       compiled_(std::make_unique<Compiled>(*other.compiled_)) {}
 
@@ -585,7 +591,7 @@ double Engine::evaluate(const double* inputs) const {
   const Sums s = dense_sums(inputs);
   if (s.weight != s.weight) return s.weight;  // NaN input
   if (s.weight == 0.0) return default_value_;
-  return weighted_average_ ? s.weighted / s.weight : s.weighted;
+  return weighted_average_ ? std::clamp(s.weighted / s.weight, average_min_, average_max_) : s.weighted;
 }
 
 bool Engine::fires(const double* inputs, int output) const {

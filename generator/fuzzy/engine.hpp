@@ -21,11 +21,14 @@
 //      bisector, as fuzzylite) and is the middle of its range under MATLAB's.
 // A rule that tests an output (fuzzylite's chained rules) reads the degree that output's term has
 // accumulated so far in this pass. A formula reads the inputs and the outputs' latest values.
+// The dense form's weighted average of constants is clamped to the constants' hull, which it
+// leaves only by the rounding of its sums (5 + 2 ulp at the paper's limit).
 //
 // docs/spec.md#semantics says where fuzzylite and MATLAB differ and which the spec keeps.
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -102,6 +105,7 @@ class Engine {
   bool weighted_average_ = true;  // the dense form's defuzzifier
   std::vector<double> dense_table_;
   std::array<int, kMaxInputs> stride_{};
+  double average_min_ = -HUGE_VAL, average_max_ = HUGE_VAL;  // the dense average's bounds: the constants' hull
   std::vector<OutputVariable> outputs_;
   std::unique_ptr<const Compiled> compiled_;
 };

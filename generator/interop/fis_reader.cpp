@@ -6,6 +6,7 @@
 // original kept as the label. docs/interop.md has the mapping.
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <map>
 #include <optional>

@@ -1028,8 +1028,9 @@ void validate_spec(const Spec& spec) {
   }
 }
 
-Spec load_spec(const std::string& path) {
-  const YamlValue root = YamlValue::load_file(path);
+namespace {
+
+Spec spec_from_document(const YamlValue& root, const std::string& path) {
   const MapReader reader(root, {"flcgen", "name", "label", "prefix", "description", "semantics", "tolerance", "inputs",
                                 "output", "outputs", "inference", "rules", "rule_blocks", "conventions", "robot",
                                 "control_period_s", "guidance", "tuning", "fixed_point"});
@@ -1195,6 +1196,14 @@ Spec load_spec(const std::string& path) {
                           "; tune moves the constants of a single constant output only (remove tuning.output)");
   }
   return spec;
+}
+
+}  // namespace
+
+Spec load_spec(const std::string& path) { return spec_from_document(YamlValue::load_file(path), path); }
+
+Spec load_spec_text(const std::string& text, const std::string& path) {
+  return spec_from_document(YamlValue::load_text(text, path), path);
 }
 
 }  // namespace flcgen

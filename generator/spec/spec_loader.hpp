@@ -9,6 +9,8 @@
 namespace flcgen {
 
 Spec load_spec(const std::string& path);
+// The same for a spec already in memory; `path` names it in messages and is Spec::source_path.
+Spec load_spec_text(const std::string& text, const std::string& path);
 
 // Parses every formula (function terms) of a built model against its variables; a mistake is a
 // SpecError at the formula. Readers of other formats call it too.

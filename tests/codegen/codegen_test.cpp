@@ -365,6 +365,58 @@ TEST_P(RefinedKnots, MeetTheToleranceTheSpecAsks) {
 INSTANTIATE_TEST_SUITE_P(Specs, RefinedKnots,
                          ::testing::Values("specs/examples/shoulders_rule_list.yaml", "specs/examples/one_input_heading.yaml"));
 
+// The paper's table with a rule on top that tests one input only, and with a cell left out: still
+// product AND over partitions with constant outputs, but the strengths no longer sum to 1, so
+// the surface is not multilinear between the breakpoints and a knots table there is not exact.
+// `auto` used to call it exact and emit it unchecked, 1229 and 6311 LSB off (the fixed-point
+// property test found such tables); now it searches for a table within the tolerance, and where
+// none exists (the missing cell leaves a point where no rule fires, and a jump to the default)
+// it refuses with what it tried.
+TEST(ExactKnots, NeedEveryCombinationOfTermsInExactlyOneRule) {
+  const Spec paper = load_spec(test_support::paper_spec_path());
+  EXPECT_EQ(resolve_fixed_point(paper, "0").grid_reason.rfind("auto: product AND over partitions", 0), 0u);
+  constexpr size_t kZeroHeadingMediumSpeed = 22;  // the rule of cell (Z, M)
+  Spec overlapping = paper, missing_cell = paper;
+  Rule heading_only = paper.rules[kZeroHeadingMediumSpeed];
+  std::vector<int> terms = flat_antecedent(heading_only, 2)->terms;
+  terms[1] = Rule::kAnyTerm;  // Z, whatever the velocity
+  heading_only.antecedent = make_flat_antecedent(terms, FlatAntecedent::Connective::kAnd);
+  overlapping.rules.push_back(heading_only);
+  missing_cell.rules.erase(missing_cell.rules.begin() + kZeroHeadingMediumSpeed);
+  for (Spec* spec : {&overlapping, &missing_cell}) {
+    spec->fixed_point->tolerance_lsb = 16;
+    spec->fixed_point->max_table_bytes = 8192;
+  }
+  const ResolvedModel model = resolve_fixed_point(overlapping, "0");
+  EXPECT_NE(model.grid_reason.find("refined knots"), std::string::npos) << model.grid_reason;
+  EXPECT_LE(independent_worst_lsb(overlapping, model), 16.0) << model.grid_reason;
+  try {
+    resolve_fixed_point(missing_cell, "0");
+    ADD_FAILURE() << "a table with a jump to the default was accepted";
+  } catch (const SpecError& e) {
+    EXPECT_NE(e.message().find("no lookup table meets the tolerance of 16 LSB"), std::string::npos) << e.what();
+  }
+}
+
+// Velocity peaks 0.9 and 0.90001 m/s are a partition as written and one code (Q1.14) once
+// quantized, where F and VF are then both 1: the quantized terms are no partition, and `auto`
+// must not call the knots table exact (it did, on the terms as written).
+TEST(ExactKnots, NeedAPartitionAfterQuantization) {
+  Spec spec = load_spec(test_support::paper_spec_path());
+  Term& fast = spec.inputs[1].terms[3];
+  Term& very_fast = spec.inputs[1].terms[4];
+  ASSERT_EQ(fast.name, "F");
+  fast.points[2] = very_fast.points[1] = 0.90001;
+  spec.fixed_point->tolerance_lsb = 16;
+  try {
+    const ResolvedModel model = resolve_fixed_point(spec, "0");
+    EXPECT_NE(model.grid_reason.rfind("auto: product AND over partitions", 0), 0u) << model.grid_reason;
+    EXPECT_LE(independent_worst_lsb(spec, model), 16.0) << model.grid_reason;
+  } catch (const SpecError& e) {
+    EXPECT_NE(e.message().find("no lookup table meets the tolerance"), std::string::npos) << e.what();
+  }
+}
+
 // Smooth terms and Mamdani inference: `generate` samples the engine, so `grid: auto` refines the
 // knots of these too until the table meets the spec's own tolerance (their fixed_point sections),
 // and the emitted C is the host model on every input pair.
