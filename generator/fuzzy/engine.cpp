@@ -217,7 +217,8 @@ double defuzzify_fuzzylite(Defuzzifier method, const std::vector<double>& x, con
         moment += y[static_cast<size_t>(i)] * x[static_cast<size_t>(i)];
         area += y[static_cast<size_t>(i)];
       }
-      return moment / area;
+      // A mean of the samples, which the rounded sums leave by an ulp: clamped to them.
+      return area > 0.0 ? std::clamp(moment / area, x.front(), x.back()) : moment / area;
     }
     case Defuzzifier::kBisector: {
       // Adds samples from whichever end has the smaller area so far, then interpolates between
@@ -236,7 +237,9 @@ double defuzzify_fuzzylite(Defuzzifier method, const std::vector<double>& x, con
           right_area += y[static_cast<size_t>(n - 1 - right++)];
         }
       }
-      return (left_area * x_right + right_area * x_left) / (left_area + right_area);
+      const double bisector = (left_area * x_right + right_area * x_left) / (left_area + right_area);
+      // Between two samples of the range, which the rounding leaves by an ulp: clamped to it.
+      return bisector == bisector ? std::clamp(bisector, output.min, output.max) : bisector;
     }
     case Defuzzifier::kMeanOfMaximum: {
       // The middle of the first run of samples at the maximum.
@@ -294,7 +297,7 @@ double defuzzify_matlab(Defuzzifier method, const std::vector<double>& x, const 
         moment += y[i] * x[i];
         area += y[i];
       }
-      return moment / area;
+      return area > 0.0 ? std::clamp(moment / area, x.front(), x.back()) : moment / area;
     }
     case Defuzzifier::kBisector: {
       double total = 0.0;
@@ -537,6 +540,10 @@ void Engine::run(const double* x, double* result, EngineState* state, Pass& pass
         value = defuzzify_fuzzylite(v.defuzzifier, output.samples, out.aggregate, v, tol);
     } else if (valid) {
       double sum = 0.0, weights = 0.0;
+      // A weighted average of non-negative weights lies in the hull of its values, which the
+      // rounded sums leave by an ulp or two (-5 - 1 ulp on the paper's table): clamped to it.
+      double z_min = HUGE_VAL, z_max = -HUGE_VAL;
+      bool convex = true;
       for (const auto& [term_index, w] : out.activated) {
         const OutputTerm& term = v.terms[static_cast<size_t>(term_index)];
         double z = 0.0;
@@ -554,8 +561,13 @@ void Engine::run(const double* x, double* result, EngineState* state, Pass& pass
         }
         sum += w * z;
         weights += w;
+        z_min = std::min(z_min, z);
+        z_max = std::max(z_max, z);
+        convex = convex && w >= 0.0;
       }
       value = v.defuzzifier == Defuzzifier::kWeightedSum ? sum : sum / weights;
+      if (v.defuzzifier == Defuzzifier::kWeightedAverage && convex && value == value)
+        value = std::clamp(value, z_min, z_max);
     }
     if (!valid) value = v.lock_previous && previous == previous ? previous : v.default_value;
     if (v.lock_range) value = value > v.max ? v.max : (value < v.min ? v.min : value);

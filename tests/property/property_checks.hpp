@@ -22,6 +22,8 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstdint>
 #include <limits>
 #include <set>
@@ -44,6 +46,9 @@ struct Tally {
   long check_clean = 0;  // `flcgen check` exit 0: no lint error (a coverage gap is one)
   long evaluations = 0;
   long outside_declared_range = 0;  // linear or weighted-sum outputs beyond the output's range
+  // Mamdani under fuzzylite's semantics: rules fired but their sets are 0 at every sample (a set
+  // between two samples), which fuzzylite defuzzifies as it is: NaN for centroid and bisector.
+  long empty_sets = 0;
   long simulated_steps = 0;
   long fixed_accepted = 0, fixed_refused = 0, fixed_exact = 0;
   long fixed_vectors = 0;
@@ -145,6 +150,13 @@ inline void check_engine(std::uint64_t seed, const Spec& spec, const std::string
     ++tally.evaluations;
     if (!bounded && (y < spec.outputs.front().min || y > spec.outputs.front().max)) ++tally.outside_declared_range;
     if (std::isfinite(y) && y >= lo && y <= hi) return;
+    if (y != y && spec.semantics == Semantics::kFuzzylite && spec.outputs.front().kind == OutputKind::kMamdani) {
+      const std::vector<double> set = engine.aggregate(x.data());
+      if (std::all_of(set.begin(), set.end(), [](double mu) { return mu == 0.0; })) {
+        ++tally.empty_sets;
+        return;
+      }
+    }
     if (++failures > 3) return;
     std::string at;
     for (double v : x) at += (at.empty() ? "" : ", ") + std::to_string(v);
@@ -207,6 +219,13 @@ inline void check_simulation(std::uint64_t seed, const Spec& spec, const std::st
   const auto controller = [&](const double* inputs) {
     const double y = engine.evaluate(inputs);
     ++tally.simulated_steps;
+    if (y != y && spec.semantics == Semantics::kFuzzylite && spec.outputs.front().kind == OutputKind::kMamdani) {
+      const std::vector<double> set = engine.aggregate(inputs);
+      if (std::all_of(set.begin(), set.end(), [](double mu) { return mu == 0.0; })) {
+        ++tally.empty_sets;  // fuzzylite's NaN (above); the loop goes on with no turn
+        return 0.0;
+      }
+    }
     if (!(std::isfinite(y) && y >= lo && y <= hi) && ++failures <= 3) {
       std::string at;
       for (size_t i = 0; i < spec.inputs.size(); ++i) at += (i ? ", " : "") + std::to_string(inputs[i]);
@@ -275,8 +294,9 @@ inline void check_fixed_point(std::uint64_t seed, const Spec& spec, const std::s
   ResolvedModel model;
   try {
     model = resolve_fixed_point(spec, "property");
-  } catch (const SpecError&) {
+  } catch (const SpecError& e) {
     ++tally.fixed_refused;  // `generate` refuses it with a message (tolerance, table size, format)
+    if (std::getenv("FLCGEN_PROPERTY_VERBOSE")) std::fprintf(stderr, "seed %llu: %s\n", static_cast<unsigned long long>(seed), e.what());
     return;
   }
   ++tally.fixed_accepted;

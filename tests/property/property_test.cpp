@@ -14,6 +14,7 @@ void record(const Tally& tally) {
   ::testing::Test::RecordProperty("check_clean", std::to_string(tally.check_clean));
   ::testing::Test::RecordProperty("evaluations", std::to_string(tally.evaluations));
   ::testing::Test::RecordProperty("outside_declared_range", std::to_string(tally.outside_declared_range));
+  ::testing::Test::RecordProperty("empty_sets", std::to_string(tally.empty_sets));
   ::testing::Test::RecordProperty("simulated_steps", std::to_string(tally.simulated_steps));
   ::testing::Test::RecordProperty("fixed_accepted", std::to_string(tally.fixed_accepted));
   ::testing::Test::RecordProperty("fixed_refused", std::to_string(tally.fixed_refused));

@@ -324,7 +324,9 @@ inline Spec random_spec(std::uint64_t seed, const GeneratorOptions& options = {}
     }
   }
 
-  if (options.robot_roles) {
+  // Today's firmware computes the robot's wheel speeds and needs a robot (issue 11 makes it an
+  // optional stage); the engine ignores it.
+  {
     spec.robot.emplace();
     spec.robot->wheel_radius_m = 0.075;
     spec.robot->track_width_m = 0.40;

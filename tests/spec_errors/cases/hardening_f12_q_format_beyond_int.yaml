@@ -1,4 +1,4 @@
-# expect: fixed_point.output: expected a 16-bit Q format such as Q2.13, got 'Q99999999999.0'
+# expect: fixed_point.output: expected integer and fraction bits that add up to 15 (16-bit signed), got 'Q99999999999.0'
 # at: 113:11
 # The controller of Nguyen & Vu (2021), "Mobile Robot Motion Control Using a Combination of
 # Fuzzy Logic Method and Kinematic Model": Tables 1 and 2 verbatim.
