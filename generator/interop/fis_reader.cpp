@@ -696,7 +696,7 @@ class FisReader {
                                       "antecedent of input '" + spec.inputs[i].name + "'");
         // Index 0 tests nothing; 0.99 is fuzzylite's `any`, true whatever the input (fuzzy/norms.hpp).
         if (t.term == Rule::kAnyTerm && !t.any) continue;
-        if (!t.hedges.empty() || t.any) note_hedge(spec, draft.antecedent[i].token);
+        if (!t.hedges.empty()) note_hedge(spec, draft.antecedent[i].token);
         Proposition p;
         p.variable = static_cast<int>(i);
         p.term = t.term == Rule::kAnyTerm ? 0 : t.term;

@@ -170,6 +170,11 @@ std::string index_text(int term, const std::vector<Hedge>& hedges, bool compleme
 }  // namespace
 
 std::string write_fis(const Spec& spec) {
+  if (spec.semantics == Semantics::kFuzzylite)
+    if (const std::optional<SourceLocation> at = power_hedge(spec))
+      export_error(*at, "a hedge under fuzzylite's semantics is fuzzylite's function, and a .fis hedge is read as the "
+                        "Octave toolkit's power of the degree by MATLAB-format tools (and by flcgen's import); the "
+                        ".fis cannot say fuzzylite's (docs/spec.md#hedges)");
   const size_t n_out = spec.outputs.size();
   bool all_mamdani = true, all_sugeno = true, any_tsukamoto = false;
   for (const OutputVariable& output : spec.outputs) {

@@ -53,6 +53,18 @@ Spec with_fuzzylite_names(const Spec& spec) {
   return named;
 }
 
+// The first hedge that is a power under MATLAB's semantics (seldom, somewhat, very, extremely).
+std::optional<SourceLocation> power_hedge(const Spec& spec) {
+  const auto power = [](Hedge h) { return h != Hedge::kNot && h != Hedge::kAny; };
+  for (const Rule& rule : spec.rules) {
+    for (const Proposition& p : rule.antecedent.propositions)
+      if (std::any_of(p.hedges.begin(), p.hedges.end(), power)) return p.where;
+    for (const Conclusion& c : rule.conclusions)
+      if (std::any_of(c.hedges.begin(), c.hedges.end(), power)) return c.where;
+  }
+  return std::nullopt;
+}
+
 // What fuzzylite's reading of a controller cannot hold: MATLAB's defuzzifiers and sampling, and
 // MATLAB's complemented Mamdani conclusions. `format` names the file kind in messages.
 void check_fuzzylite_semantics(const Spec& spec, const std::string& format) {
@@ -71,6 +83,11 @@ void check_fuzzylite_semantics(const Spec& spec, const std::string& format) {
       if (c.complement)
         export_error(c.where, "a complemented Mamdani conclusion (MATLAB's negative consequent) has no " + format +
                                   " form: fuzzylite's 'not' applies to the rule's degree");
+  if (spec.semantics == Semantics::kMatlab)
+    if (const std::optional<SourceLocation> at = power_hedge(spec))
+      export_error(*at, "a hedge under MATLAB's semantics is the Octave toolkit's power of the degree, and " + format +
+                            " files are read by fuzzylite's rules, whose seldom, somewhat, very and extremely are other "
+                            "functions (docs/spec.md#hedges)");
 }
 
 std::string write_fll(const Spec& original) {

@@ -98,6 +98,9 @@ Spec with_fuzzylite_names(const Spec& spec);
 // What fuzzylite's reading cannot hold (MATLAB's Mamdani defuzzifiers and sampling, complemented
 // conclusions): an export error naming the format.
 void check_fuzzylite_semantics(const Spec& spec, const std::string& format);
+// The place of the first hedge that is a power under MATLAB's semantics (seldom, somewhat, very,
+// extremely), which fuzzylite reads as other functions.
+std::optional<SourceLocation> power_hedge(const Spec& spec);
 
 // What a writer throws when its format cannot say what the spec means: a SpecError at the term,
 // rule or output concerned.

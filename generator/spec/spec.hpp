@@ -175,7 +175,8 @@ enum class Sampling { kMidpoint, kEndpoints };
 //              `tolerance` (fuzzylite's macheps; 0 for exact).
 //   matlab:    bisector is the first sample where the running area reaches half the total, mean
 //              of maximum averages every maximal sample, smallest/largest of maximum by
-//              magnitude; no rule fired gives the middle of the output's range; exact comparisons.
+//              magnitude; no rule fired gives the output's default, which a .fis import sets to
+//              the middle of the range (MATLAB's answer); exact comparisons.
 enum class Semantics { kFuzzylite, kMatlab };
 const char* semantics_name(Semantics s);
 
@@ -194,8 +195,8 @@ struct OutputVariable {
   std::optional<SNorm> aggregation;
   int resolution = 100;  // Mamdani: samples of the output range
   Sampling sampling = Sampling::kMidpoint;
-  // The output when no rule fires: a number, or NaN. Under MATLAB semantics the middle of the
-  // range, always.
+  // The output when no rule fires: a number, or NaN. A .fis import (MATLAB's semantics) sets it
+  // to the middle of the range, which is what MATLAB answers.
   double default_value = 0.0;
   bool lock_previous = false;  // no rule fired: keep the previous value (when there was one)
   bool lock_range = false;     // clamp the result to [min, max]
