@@ -29,6 +29,10 @@ set(FLCGEN_EMBEDDED
   flc.c=${CMAKE_CURRENT_SOURCE_DIR}/templates/flc.c.mustache
   flc_model.hpp=${CMAKE_CURRENT_SOURCE_DIR}/templates/flc_model.hpp.mustache
   verify_host.cpp=${CMAKE_CURRENT_SOURCE_DIR}/templates/verify_host.cpp.mustache
+  flc_generic.h=${CMAKE_CURRENT_SOURCE_DIR}/templates/flc_generic.h.mustache
+  flc_generic.c=${CMAKE_CURRENT_SOURCE_DIR}/templates/flc_generic.c.mustache
+  flc_generic_model.hpp=${CMAKE_CURRENT_SOURCE_DIR}/templates/flc_generic_model.hpp.mustache
+  verify_host_generic.cpp=${CMAKE_CURRENT_SOURCE_DIR}/templates/verify_host_generic.cpp.mustache
   fixed_model.hpp=${CMAKE_CURRENT_SOURCE_DIR}/generator/fixed_point/fixed_model.hpp
   flc_float.c=${CMAKE_CURRENT_SOURCE_DIR}/templates/flc_float.c.mustache
   flc.v=${CMAKE_CURRENT_SOURCE_DIR}/templates/flc.v.mustache

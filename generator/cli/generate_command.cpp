@@ -21,6 +21,10 @@ int run_generate(const GenerateOptions& options) {
   if (options.output_dir.empty()) throw std::invalid_argument("generate: -o DIR is required (or --dump-resolved)");
   if (options.target != "verilog" && options.latency != 0)
     throw std::invalid_argument("generate: --latency applies to --target verilog only");
+  if (options.target == "verilog" && !model.has_kinematics)
+    throw SpecError({options.spec_path, 1, 1},
+                    "the Verilog backend writes the robot's controller (one output, then the wheel kinematics); this "
+                    "spec declares no 'robot:' section, so generate its C (leave out --target verilog)");
   // Render everything before writing anything: an error leaves the folder as it was.
   const std::vector<GeneratedFile> files =
       options.target == "verilog" ? emit_verilog_sources(model, spec, {options.latency}) : emit_c_sources(model, spec);
@@ -35,6 +39,13 @@ int run_generate(const GenerateOptions& options) {
     std::cerr << "generate: " << options.output_dir << "/{" << files[0].name << ", " << files[1].name << "}: latency "
               << pipeline.latency << " clocks (" << pipeline.min_latency << " to " << pipeline.max_latency
               << " with --latency), one result per clock, " << model.table.size() << "-entry table\n";
+  } else if (!options.quiet && !model.has_kinematics) {
+    std::cerr << "generate: " << options.output_dir << "/{" << files[0].name << ", " << files[1].name << ", "
+              << files[2].name << "}: " << model.outputs.size() << " output" << (model.outputs.size() == 1 ? "" : "s")
+              << ", " << model.axes.size() << " input" << (model.axes.size() == 1 ? "" : "s") << ", tables of";
+    for (size_t o = 0; o < model.outputs.size(); ++o)
+      std::cerr << (o ? ", " : " ") << model.outputs[o].name << " " << model.outputs[o].table.size() * sizeof(std::int16_t);
+    std::cerr << " bytes, no robot kinematics (the spec declares no robot); " << model.grid_reason << "\n";
   } else if (!options.quiet) {
     std::cerr << "generate: " << options.output_dir << "/{" << files[0].name << ", " << files[1].name << ", "
               << files[2].name << "}: " << model.table.size() << "-entry table (" << model.table_bytes() << " bytes), "

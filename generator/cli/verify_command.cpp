@@ -67,6 +67,71 @@ int run_verify_verilog(const VerifyOptions& options, const Spec& spec, const Res
   return result.passed() ? 0 : 1;
 }
 
+// A controller without the robot's kinematics: every output, host model against the emitted C,
+// and each against the float engine.
+int run_verify_outputs(const VerifyOptions& options, const Spec& spec, const ResolvedModel& model) {
+  if (!options.scenario_paths.empty())
+    throw std::invalid_argument("verify: --scenario simulates the robot, and " + options.spec_path +
+                                " declares no 'robot:' section");
+  const TempFolder folder("verify");
+  for (const GeneratedFile& file : emit_c_sources(model, spec))
+    write_file_atomically(folder.path() + "/" + file.name, file.contents);
+  nlohmann::ordered_json report;
+  report["spec"] = options.spec_path;
+  report["spec_sha256"] = model.spec_sha256;
+  report["flcgen_version"] = model.generator_version;
+  report["grid"] = model.grid == GridKind::kKnots ? "knots" : "uniform";
+  report["table_bytes"] = model.all_tables_bytes();
+  std::string text;
+  char line[512];
+  // 1. Host: every combination of codes for 1 or 2 inputs, else 10^9 vectors after the knots.
+  const std::uint64_t random_vectors = model.axes.size() <= 2 ? 0 : 1000000000ull;
+  const HostCheckResult host = run_host_check(model, folder.path(), options.threads, random_vectors);
+  bool passed = host.mismatches == 0;
+  report["vectors"] = host.vectors;
+  report["mismatches"] = host.mismatches;
+  report["host"] = {{"vectors", host.vectors},
+                    {"mismatches", host.mismatches},
+                    {"exhaustive", random_vectors == 0},
+                    {"outputs", model.outputs.size()},
+                    {"first_mismatch", host.first_mismatch},
+                    {"compile_flags", host.compile_flags}};
+  std::snprintf(line, sizeof line, "1. host, %s: %llu vectors, %llu mismatches (C vs host model, %zu output%s)%s%s\n",
+                random_vectors == 0 ? "exhaustive" : "knots and random", static_cast<unsigned long long>(host.vectors),
+                static_cast<unsigned long long>(host.mismatches), model.outputs.size(),
+                model.outputs.size() == 1 ? "" : "s", host.first_mismatch.empty() ? "" : "; first at ",
+                host.first_mismatch.c_str());
+  text += line;
+  report["target"] = "not run: the emulated Cortex-M4 check covers the robot's firmware only for now";
+  text += "2. target: not run (the emulated Cortex-M4 check covers the robot's firmware only for now)\n";
+  nlohmann::ordered_json outputs = nlohmann::ordered_json::array();
+  for (const OutputAccuracy& a : output_accuracy(model, spec)) {
+    const bool ok = a.error.max_lsb <= model.tolerance_lsb;
+    passed = passed && ok;
+    outputs.push_back({{"name", a.name},
+                       {"points", a.points},
+                       {"error", errors_json(a.error)},
+                       {"error_vs_written_spec", errors_json(a.error_vs_spec)},
+                       {"passed", ok}});
+    std::snprintf(line, sizeof line,
+                  "3. %s, fixed vs float on %ld points: max %.3g %s (%.2f LSB, tolerance %.2f), RMSE %.3g (%.2f LSB); "
+                  "against the unquantized spec max %.2f LSB%s\n",
+                  a.name.c_str(), a.points, a.error.max_abs, a.unit.c_str(), a.error.max_lsb, model.tolerance_lsb,
+                  a.error.rmse, a.error.rmse_lsb, a.error_vs_spec.max_lsb, ok ? "" : " FAILED");
+    text += line;
+  }
+  report["tolerance_lsb"] = model.tolerance_lsb;
+  report["outputs"] = outputs;
+  report["passed"] = passed;
+  text += passed ? "verify: all checks passed\n" : "verify: FAILED\n";
+  if (!options.report_path.empty()) write_report(options, report);
+  if (options.json)
+    std::cout << report.dump(2) << "\n";
+  else
+    std::cout << text;
+  return passed ? 0 : 1;
+}
+
 }  // namespace
 
 int run_verify(const VerifyOptions& options) {
@@ -77,8 +142,13 @@ int run_verify(const VerifyOptions& options) {
     outputs.reserve_file(options.report_path);
   }
   const ResolvedModel model = resolve_fixed_point(spec, sha256_hex(read_file(options.spec_path)));
+  if (options.target == "verilog" && !model.has_kinematics)
+    throw SpecError({options.spec_path, 1, 1},
+                    "the Verilog backend writes the robot's controller (one output, then the wheel kinematics); this "
+                    "spec declares no 'robot:' section, so verify its C (leave out --target verilog)");
   if (options.target == "verilog") return run_verify_verilog(options, spec, model);
   if (options.latency != 0) throw std::invalid_argument("verify: --latency applies to --target verilog only");
+  if (!model.has_kinematics) return run_verify_outputs(options, spec, model);
   std::vector<Scenario> scenarios;
   for (const std::string& path : options.scenario_paths) scenarios.push_back(load_scenario(path));
   check_speeds(options.speeds_mps);

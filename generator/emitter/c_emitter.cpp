@@ -42,6 +42,88 @@ std::string generic_model_source() {
   return text.substr(from + begin.size(), to - from - begin.size());
 }
 
+// A table's entries, one block per knot of the first axis, each with a note of where it sits.
+list table_rows(const ResolvedModel& model, const std::vector<std::int16_t>& table, const QFormat& format,
+                const std::string& unit) {
+  const size_t n = model.axes.size();
+  list rows;
+  const FixedAxis& first = model.axes.front();
+  const size_t per_row = table.size() / first.knots.size();
+  for (size_t r = 0; r < first.knots.size(); ++r) {
+    data row;
+    row.set("label", first.name + " = " + format_fixed(from_code(first.knots[r], first.format), 4) + " " + first.unit);
+    list entries;
+    for (size_t e = 0; e < per_row; ++e) {
+      const size_t index = r * per_row + e;
+      std::string note;
+      for (size_t a = 1; a < n; ++a) {
+        const FixedAxis& axis = model.axes[a];
+        const size_t knot = (index / static_cast<size_t>(axis.stride)) % axis.knots.size();
+        note += axis.name + " " + format_fixed(from_code(axis.knots[knot], axis.format), 4) + ": ";
+      }
+      note += format_fixed(from_code(table[index], format), 4) + " " + unit;
+      data entry;
+      entry.set("code", std::to_string(table[index]));
+      entry.set("note", note);
+      entry.set("sep", index + 1 < table.size() ? "," : "");
+      entries.push_back(entry);
+    }
+    row.set("entries", entries);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The cell an output's interpolation reads: its first table entry and each axis's fraction.
+std::string interpolation_parameters(size_t axes) {
+  std::string out = "int32_t base";
+  for (size_t a = 0; a < axes; ++a)
+    out += ", int32_t t" + std::to_string(a) + ", int32_t one_minus_t" + std::to_string(a);
+  return out;
+}
+
+std::string interpolation_arguments(size_t axes) {
+  std::string out = "base";
+  for (size_t a = 0; a < axes; ++a) out += ", t" + std::to_string(a) + ", one_minus_t" + std::to_string(a);
+  return out;
+}
+
+std::string output_list_text(const ResolvedModel& model) {
+  std::string out;
+  for (size_t o = 0; o < model.outputs.size(); ++o)
+    out += std::string(o == 0 ? "" : o + 1 == model.outputs.size() ? " and " : ", ") + model.outputs[o].name;
+  return out;
+}
+
+// Every output as the generic templates print it.
+list outputs_data(const ResolvedModel& model) {
+  list outputs;
+  for (size_t o = 0; o < model.outputs.size(); ++o) {
+    const ResolvedOutput& out = model.outputs[o];
+    data x;
+    x.set("name", out.name);
+    x.set("NAME", upper_case(out.name));
+    x.set("field", out.name + "_q");
+    x.set("unit", out.unit);
+    x.set("format", out.format.name());
+    x.set("format_fraction_bits", std::to_string(out.format.fraction_bits));
+    x.set("scale", scale_of(out.format));
+    x.set("resolution", format_number(q_resolution(out.format)));
+    x.set("min_code", std::to_string(out.min_code));
+    x.set("max_code", std::to_string(out.max_code));
+    x.set("min_value", format_fixed(from_code(out.min_code, out.format), 4));
+    x.set("max_value", format_fixed(from_code(out.max_code, out.format), 4));
+    x.set("error_bound_lsb", format_fixed(out.error_bound_lsb, 2));
+    x.set("table_size", std::to_string(out.table.size()));
+    std::vector<int> codes(out.table.begin(), out.table.end());
+    x.set("table_codes", joined(codes));
+    x.set("table_rows", table_rows(model, out.table, out.format, out.unit));
+    x.set("sep", o + 1 < model.outputs.size() ? "," : "");
+    outputs.push_back(x);
+  }
+  return outputs;
+}
+
 // Everything the templates print, computed here: templates hold no logic.
 data template_data(const ResolvedModel& model, const Spec& spec) {
   data d;
@@ -159,6 +241,20 @@ data template_data(const ResolvedModel& model, const Spec& spec) {
   }
   d.set("base_index", base);
 
+  d.set("base_parameters", interpolation_parameters(n));
+  d.set("base_arguments", interpolation_arguments(n));
+  d.set("outputs", outputs_data(model));
+  d.set("output_count", std::to_string(model.outputs.size()));
+  d.set("output_list_text", output_list_text(model));
+  d.set("generic_model", generic_model_source());
+  if (!model.has_kinematics) {
+    d.set("step_parameters", step_parameters);
+    d.set("model_step_parameters", model_step_parameters);
+    d.set("model_codes", model_codes);
+    d.set("model_example", model_example);
+    return d;
+  }
+
   const FixedKinematicsInfo& k = model.kinematics;
   const bool separate_velocity = k.velocity_axis < 0;
   d.set("separate_velocity", separate_velocity);
@@ -222,33 +318,7 @@ data template_data(const ResolvedModel& model, const Spec& spec) {
   d.set("table_size", std::to_string(model.table.size()));
   std::vector<int> table_codes(model.table.begin(), model.table.end());
   d.set("table_codes", joined(table_codes));
-  list rows;
-  const FixedAxis& first = model.axes.front();
-  const size_t per_row = model.table.size() / first.knots.size();
-  for (size_t r = 0; r < first.knots.size(); ++r) {
-    data row;
-    row.set("label", first.name + " = " + format_fixed(from_code(first.knots[r], first.format), 4) + " " + first.unit);
-    list entries;
-    for (size_t e = 0; e < per_row; ++e) {
-      const size_t index = r * per_row + e;
-      std::string note;
-      for (size_t a = 1; a < n; ++a) {
-        const FixedAxis& axis = model.axes[a];
-        const size_t knot = (index / static_cast<size_t>(axis.stride)) % axis.knots.size();
-        note += axis.name + " " + format_fixed(from_code(axis.knots[knot], axis.format), 4) + ": ";
-      }
-      note += format_fixed(from_code(model.table[index], model.output_format), 4) + " " + model.output_unit;
-      data entry;
-      entry.set("code", std::to_string(model.table[index]));
-      entry.set("note", note);
-      entry.set("sep", index + 1 < model.table.size() ? "," : "");
-      entries.push_back(entry);
-    }
-    row.set("entries", entries);
-    rows.push_back(row);
-  }
-  d.set("table_rows", rows);
-  d.set("generic_model", generic_model_source());
+  d.set("table_rows", table_rows(model, model.table, model.output_format, model.output_unit));
   d.set("error_bound_lsb", format_fixed(model.error_bound_lsb, 2));
   return d;
 }
@@ -263,6 +333,11 @@ std::string render_flat_template(const std::string& template_name, const std::ma
 
 std::vector<GeneratedFile> emit_c_sources(const ResolvedModel& model, const Spec& spec) {
   const data values = template_data(model, spec);
+  // Without a robot the step returns the spec's outputs as they are: the generic templates.
+  if (!model.has_kinematics)
+    return {{model.prefix + "_flc.h", render_template("flc_generic.h", values)},
+            {model.prefix + "_flc.c", render_template("flc_generic.c", values)},
+            {model.prefix + "_flc_model.hpp", render_template("flc_generic_model.hpp", values)}};
   return {{model.prefix + "_flc.h", render_template("flc.h", values)},
           {model.prefix + "_flc.c", render_template("flc.c", values)},
           {model.prefix + "_flc_model.hpp", render_template("flc_model.hpp", values)}};

@@ -298,23 +298,12 @@ void resolve_kinematics(ResolvedModel& model, const Spec& spec, const FixedPoint
 
 }  // namespace
 
-ResolvedModel resolve_fixed_point(const Spec& spec, const std::string& spec_sha256) {
+namespace {
+
+// One output's table on its own grid: `spec` has exactly one output (single_output_spec).
+ResolvedModel resolve_one_output(const Spec& spec, const std::string& spec_sha256) {
   const FixedPointSection section = spec.fixed_point ? *spec.fixed_point : FixedPointSection{};
   const SourceLocation where = spec.fixed_point ? section.where : SourceLocation{spec.source_path, 1, 1};
-  if (spec.inputs.size() > static_cast<size_t>(kMaxAxes)) {
-    double entries = 1;
-    for (const InputVariable& input : spec.inputs) entries *= static_cast<double>(input.terms.size() + 1);
-    throw SpecError(where, "the lookup-table generator handles 1 to 3 inputs; this spec has " +
-                               std::to_string(spec.inputs.size()) + " (a knots table would need about " +
-                               format_number(entries * 2) + " bytes)");
-  }
-  if (spec.outputs.size() != 1)
-    throw SpecError(where, "the firmware generator handles controllers with one output for now; this spec has " +
-                               std::to_string(spec.outputs.size()) + " (" + [&] {
-                                 std::string names;
-                                 for (const OutputVariable& o : spec.outputs) names += (names.empty() ? "" : ", ") + o.name;
-                                 return names;
-                               }() + ")");
   const OutputVariable& output = spec.outputs[0];
   if (output.default_value != output.default_value && !output.lock_previous)
     throw SpecError(output.where, "output " + quoted(output.name) +
@@ -324,9 +313,6 @@ ResolvedModel resolve_fixed_point(const Spec& spec, const std::string& spec_sha2
     throw SpecError(output.where, "output " + quoted(output.name) +
                                       ": 'lock_previous' needs state the lookup-table firmware does not keep; set "
                                       "'default:' to a number in its range and remove lock_previous");
-  if (!spec.robot)
-    throw SpecError(where, "the firmware computes the robot's wheel speeds and needs its 'robot:' section "
-                           "(wheel_radius_m, track_width_m, wheel_speed_limit_radps)");
   ResolvedModel model;
   model.prefix = spec.prefix;
   model.spec_name = spec.name;
@@ -507,8 +493,123 @@ ResolvedModel resolve_fixed_point(const Spec& spec, const std::string& spec_sha2
     model.grid_reason = "auto: the first grid within " + format_number(section.tolerance_lsb) + " LSB and " +
                         std::to_string(section.max_table_bytes) + " bytes (tried " + tried + ")";
   }
-  resolve_kinematics(model, spec, section);
   return model;
+}
+
+ResolvedOutput output_of(const ResolvedModel& model) {
+  ResolvedOutput o;
+  o.name = model.output_name;
+  o.unit = model.output_unit;
+  o.format = model.output_format;
+  o.min_code = model.output_min_code;
+  o.max_code = model.output_max_code;
+  o.table = model.table;
+  o.error_bound_lsb = model.error_bound_lsb;
+  o.grid = model.grid;
+  o.grid_reason = model.grid_reason;
+  o.quantized_spec = model.quantized_spec;
+  return o;
+}
+
+bool same_grid(const FixedAxis& a, const FixedAxis& b) {
+  return a.uniform == b.uniform && a.cell_shift == b.cell_shift && a.knots == b.knots;
+}
+
+}  // namespace
+
+ResolvedModel resolve_fixed_point(const Spec& spec, const std::string& spec_sha256) {
+  const FixedPointSection section = spec.fixed_point ? *spec.fixed_point : FixedPointSection{};
+  const SourceLocation where = spec.fixed_point ? section.where : SourceLocation{spec.source_path, 1, 1};
+  if (spec.inputs.size() > static_cast<size_t>(kMaxAxes)) {
+    double entries = 1;
+    for (const InputVariable& input : spec.inputs) entries *= static_cast<double>(input.terms.size() + 1);
+    throw SpecError(where, "the lookup-table generator handles 1 to 3 inputs; this spec has " +
+                               std::to_string(spec.inputs.size()) + " (a knots table would need about " +
+                               format_number(entries * 2) + " bytes)");
+  }
+  if (spec.robot && spec.outputs.size() != 1)
+    throw SpecError(where, "the robot's kinematics read one output (the angular velocity); this spec has " +
+                                           std::to_string(spec.outputs.size()) +
+                                           " outputs: remove its 'robot:' section to generate a controller that "
+                                           "returns them all");
+  if (spec.outputs.size() == 1) {
+    ResolvedModel model = resolve_one_output(spec, spec_sha256);
+    model.outputs = {output_of(model)};
+    if (spec.robot) {
+      model.has_kinematics = true;
+      resolve_kinematics(model, spec, section);
+    }
+    return model;
+  }
+  // Each output on its own grid first (the grid it would get alone), then one grid for all: the
+  // step locates the inputs once and interpolates every output's table in the same cell.
+  std::vector<ResolvedModel> alone;
+  for (size_t o = 0; o < spec.outputs.size(); ++o) {
+    try {
+      alone.push_back(resolve_one_output(single_output_spec(spec, static_cast<int>(o)), spec_sha256));
+    } catch (const SpecError& e) {
+      const std::string name = "output '" + spec.outputs[o].name + "'";
+      throw e.message().rfind(name, 0) == 0 ? e : SpecError(e.where(), name + ": " + e.message());
+    }
+  }
+  ResolvedModel model = alone.front();
+  bool shared = true;
+  for (const ResolvedModel& m : alone)
+    for (size_t a = 0; a < model.axes.size(); ++a) shared = shared && same_grid(m.axes[a], model.axes[a]);
+  if (shared) {
+    for (const ResolvedModel& m : alone) model.outputs.push_back(output_of(m));
+    model.grid_reason = "every output's own grid is the same: " + model.grid_reason;
+    return model;
+  }
+  // The grids differ. First knots at every output's knots (a uniform grid contributes its cell
+  // boundaries); then, when some output is uniform, the finest of their uniform grids. Each table
+  // is filled on the shared grid and checked against the tolerance again.
+  const bool any_uniform = std::any_of(alone.begin(), alone.end(), [](const ResolvedModel& m) { return m.axes[0].uniform; });
+  std::string tried;
+  const auto on_shared = [&](const std::vector<FixedAxis>& axes, const std::string& label) -> bool {
+    std::vector<ResolvedModel> filled = alone;
+    for (ResolvedModel& m : filled) {
+      m.axes = axes;
+      fill_table(m);
+      const double error = max_error_lsb(m);
+      if (static_cast<int>(m.table_bytes()) > section.max_table_bytes || error > section.tolerance_lsb) {
+        tried += (tried.empty() ? "" : "; ") + label + ": output '" + m.output_name + "' takes " +
+                 std::to_string(m.table_bytes()) + " bytes and is " + format_fixed(error, 2) + " LSB off";
+        return false;
+      }
+    }
+    model = filled.front();
+    for (const ResolvedModel& m : filled) model.outputs.push_back(output_of(m));
+    model.grid = axes[0].uniform ? GridKind::kUniform : GridKind::kKnots;
+    model.grid_reason = label + ", so one cell search serves all " + std::to_string(filled.size()) + " tables";
+    return true;
+  };
+  std::vector<FixedAxis> axes = model.axes;
+  try {
+    for (size_t a = 0; a < axes.size(); ++a) {
+      std::set<std::int32_t> codes = {axes[a].min_code, axes[a].max_code};
+      for (const ResolvedModel& m : alone)
+        for (std::int32_t k : m.axes[a].knots)
+          if (k >= m.axes[a].min_code && k <= m.axes[a].max_code) codes.insert(k);
+      make_knots_axis(axes[a], codes, spec.inputs[a], where);
+    }
+    if (on_shared(axes, "knots at the union of every output's own knots")) return model;
+  } catch (const SpecError& e) {
+    tried += "knots at the union of every output's own knots: " + e.message();
+  }
+  if (any_uniform) {
+    axes = model.axes;
+    for (size_t a = 0; a < axes.size(); ++a) {
+      int finest = 16;
+      for (const ResolvedModel& m : alone)
+        if (m.axes[a].uniform) finest = std::min(finest, m.axes[a].cell_shift);
+      make_uniform_axis(axes[a], finest, where);
+    }
+    if (on_shared(axes, "the finest of the outputs' uniform grids")) return model;
+  }
+  throw SpecError(where, "no grid that every output shares meets the tolerance of " + format_number(section.tolerance_lsb) +
+                             " LSB within " + std::to_string(section.max_table_bytes) + " bytes per table (tried " + tried +
+                             "); raise fixed_point.tolerance_lsb or max_table_bytes");
 }
 
 FixedController::FixedController(const ResolvedModel& model) {
@@ -519,6 +620,8 @@ FixedController::FixedController(const ResolvedModel& model) {
   const FixedKinematicsInfo& k = model.kinematics;
   controller_ = {static_cast<int>(axes_.size()), axes_.data(), model.table.data(), model.output_min_code,
                  model.output_max_code, {k.velocity_axis, k.velocity_gain, k.omega_gain, k.gain_shift, k.wheel_limit_code}};
+  for (const ResolvedOutput& o : model.outputs)
+    outputs_.push_back({static_cast<int>(axes_.size()), axes_.data(), o.table.data(), o.min_code, o.max_code, {-1, 0, 0, 1, 0}});
 }
 
 nlohmann::ordered_json resolved_model_json(const ResolvedModel& model) {
@@ -559,6 +662,21 @@ nlohmann::ordered_json resolved_model_json(const ResolvedModel& model) {
   out["error_bound_lsb"] = model.error_bound_lsb;
   out["table"] = model.table;
   out["table_bytes"] = model.table_bytes();
+  if (model.outputs.size() > 1) {
+    nlohmann::ordered_json outputs = nlohmann::ordered_json::array();
+    for (const ResolvedOutput& o : model.outputs)
+      outputs.push_back({{"name", o.name},
+                         {"unit", o.unit},
+                         {"format", o.format.name()},
+                         {"resolution", q_resolution(o.format)},
+                         {"min_code", o.min_code},
+                         {"max_code", o.max_code},
+                         {"error_bound_lsb", o.error_bound_lsb},
+                         {"table", o.table},
+                         {"table_bytes", o.table.size() * sizeof(std::int16_t)}});
+    out["outputs"] = outputs;
+  }
+  if (!model.has_kinematics) return out;
   const FixedKinematicsInfo& k = model.kinematics;
   out["kinematics"] = {{"velocity_input", k.velocity_axis},
                        {"velocity_format", k.velocity_format.name()},

@@ -51,6 +51,18 @@ struct FixedKinematicsInfo {
   std::int32_t wheel_limit_code = 0;
 };
 
+// One output of the controller: its table on the model's (shared) axes.
+struct ResolvedOutput {
+  std::string name, unit;
+  QFormat format;
+  std::int32_t min_code = 0, max_code = 0;
+  std::vector<std::int16_t> table;  // row-major on ResolvedModel::axes
+  double error_bound_lsb = 0.0;
+  GridKind grid = GridKind::kKnots;
+  std::string grid_reason;
+  Spec quantized_spec;  // this output's controller alone (single_output_spec), breakpoints quantized
+};
+
 struct ResolvedModel {
   std::string prefix;         // C identifier prefix, e.g. "nv"
   std::string spec_name, spec_path, spec_sha256, generator_version;
@@ -63,6 +75,11 @@ struct ResolvedModel {
   // allows: 1/2 for the final rounding, the largest rounding of a table entry, and per axis the
   // fraction's rounding times the largest step of the table along that axis.
   double error_bound_lsb = 0.0;
+  // Every output, in the spec's order; outputs[0] is also the output_* fields and table above.
+  std::vector<ResolvedOutput> outputs;
+  // The robot's inverse kinematics after the controller: only when the spec declares a robot
+  // (and then the controller has one output, the angular velocity).
+  bool has_kinematics = false;
   FixedKinematicsInfo kinematics;
   GridKind grid = GridKind::kKnots;
   std::string grid_reason;          // why this grid (for `auto`, what was tried)
@@ -72,6 +89,11 @@ struct ResolvedModel {
   Spec quantized_spec;
 
   size_t table_bytes() const { return table.size() * sizeof(std::int16_t); }
+  size_t all_tables_bytes() const {
+    size_t bytes = 0;
+    for (const ResolvedOutput& o : outputs) bytes += o.table.size() * sizeof(std::int16_t);
+    return bytes;
+  }
 };
 
 // Throws SpecError when the controller cannot be generated (more than 3 inputs, a table that
@@ -93,10 +115,14 @@ class FixedController {
     return fixed::step(controller_, codes, separate_velocity_code);
   }
   std::int16_t omega(const std::int16_t* codes) const { return fixed::omega_code(controller_, codes); }
+  // Output o of the controller (0 is omega's table).
+  std::int16_t output(size_t o, const std::int16_t* codes) const { return fixed::omega_code(outputs_[o], codes); }
+  size_t output_count() const { return outputs_.size(); }
 
  private:
   std::vector<fixed::Axis> axes_;
   fixed::Controller controller_;
+  std::vector<fixed::Controller> outputs_;
 };
 
 }  // namespace flcgen

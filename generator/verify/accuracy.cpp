@@ -92,6 +92,42 @@ OpenLoopAccuracy open_loop_accuracy(const ResolvedModel& model, const Spec& spec
   return result;
 }
 
+std::vector<OutputAccuracy> output_accuracy(const ResolvedModel& model, const Spec& spec, int grid_points) {
+  const FixedController fixed(model);
+  std::vector<std::vector<std::int16_t>> codes;
+  // Fewer points per axis with more inputs: about 10^6 points in all.
+  const int per_axis = model.axes.size() == 1 ? grid_points : model.axes.size() == 2 ? grid_points : 101;
+  for (const FixedAxis& axis : model.axes) codes.push_back(axis_codes(axis, per_axis));
+  std::vector<OutputAccuracy> result;
+  for (size_t o = 0; o < model.outputs.size(); ++o) {
+    const ResolvedOutput& output = model.outputs[o];
+    const Engine reference(output.quantized_spec);
+    const Engine written(spec.outputs.size() == 1 ? spec : single_output_spec(spec, static_cast<int>(o)));
+    ErrorAccumulator error(q_resolution(output.format)), error_spec(q_resolution(output.format));
+    std::vector<size_t> pick(codes.size(), 0);
+    std::int16_t in[3] = {};
+    double x[3] = {};
+    OutputAccuracy row{output.name, output.unit, 0, {}, {}};
+    for (;;) {
+      for (size_t a = 0; a < codes.size(); ++a) {
+        in[a] = codes[a][pick[a]];
+        x[a] = from_code(in[a], model.axes[a].format);
+      }
+      const double value = from_code(fixed.output(o, in), output.format);
+      error.add(value - reference.evaluate(x));
+      error_spec.add(value - written.evaluate(x));
+      ++row.points;
+      size_t a = codes.size();
+      while (a > 0 && ++pick[a - 1] == codes[a - 1].size()) pick[--a] = 0;
+      if (a == 0) break;
+    }
+    row.error = error.figures();
+    row.error_vs_spec = error_spec.figures();
+    result.push_back(row);
+  }
+  return result;
+}
+
 std::vector<ClosedLoopRow> closed_loop_comparison(const ResolvedModel& model, const Spec& spec,
                                                   const std::vector<Scenario>& scenarios,
                                                   const std::vector<double>& speeds, int threads) {

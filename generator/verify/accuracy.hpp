@@ -27,6 +27,17 @@ struct OpenLoopAccuracy {
 // Every knot and its neighbours, plus a uniform grid of about grid_points per axis.
 OpenLoopAccuracy open_loop_accuracy(const ResolvedModel& model, const Spec& spec, int grid_points = 1001);
 
+// One output of a controller without kinematics: against the float engine on that output's
+// quantized controller, and against the spec as written.
+struct OutputAccuracy {
+  std::string name, unit;
+  long points = 0;
+  ErrorFigures error, error_vs_spec;
+};
+
+// Every output, on the grid of open_loop_accuracy.
+std::vector<OutputAccuracy> output_accuracy(const ResolvedModel& model, const Spec& spec, int grid_points = 1001);
+
 struct ClosedLoopRow {
   std::string scenario;
   double speed_mps;
