@@ -166,7 +166,10 @@ TEST_P(GeneratedSources, AreByteIdenticalRunToRun) {
 INSTANTIATE_TEST_SUITE_P(Specs, GeneratedSources,
                          ::testing::Values(kPaperSpec, kTunedSpec, "specs/examples/three_input_cross_track.yaml",
                                            "specs/examples/mamdani_heading.yaml", "tests/fpga/specs/one_input_knots.yaml",
-                                           "tests/fpga/specs/one_input_uniform.yaml", "tests/fpga/specs/two_input_uniform.yaml"));
+                                           "tests/fpga/specs/one_input_uniform.yaml", "tests/fpga/specs/two_input_uniform.yaml",
+                                           "tests/codegen/specs/sugeno_tip_calculator.yaml",
+                                           "tests/codegen/specs/obstacle_avoidance.yaml",
+                                           "tests/codegen/specs/three_input_no_robot.yaml"));
 
 // verify's float baseline, held to the same flags (and -Wdouble-promotion, as verify builds it):
 // triangles, trapezoids, shoulders, product and min AND, 1 to 3 inputs.

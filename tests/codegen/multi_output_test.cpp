@@ -1,0 +1,203 @@
+// Firmware whose shape is the spec's: controllers imported from fuzzylite's examples with no
+// robot, one to three outputs, one to three inputs. The step takes the spec's inputs and returns
+// every output under its own name; the emitted C equals the host model on every output (all
+// codes for one and two inputs, knots and random vectors for three); each output is within the
+// spec's tolerance of the float engine; the paper's robot firmware keeps its kinematics.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "common/sha256.hpp"
+#include "emitter/c_emitter.hpp"
+#include "fixed_point/resolved_model.hpp"
+#include "interop/interop.hpp"
+#include "spec/spec_loader.hpp"
+#include "unit/test_files.hpp"
+#include "verify/accuracy.hpp"
+#include "verify/host_check.hpp"
+
+namespace flcgen {
+namespace {
+
+using test_support::read_text;
+using test_support::TempDir;
+
+const std::string kTip = "tests/codegen/specs/sugeno_tip_calculator.yaml";        // 2 inputs, 3 outputs
+const std::string kObstacle = "tests/codegen/specs/obstacle_avoidance.yaml";      // 1 input, 2 outputs
+const std::string kFuzzyliteExamples = "/usr/share/doc/fuzzylite/examples";
+
+struct Emitted {
+  Spec spec;
+  ResolvedModel model;
+  std::vector<GeneratedFile> files;
+};
+
+Emitted emit(Spec spec) {
+  ResolvedModel model = resolve_fixed_point(spec, "0");
+  std::vector<GeneratedFile> files = emit_c_sources(model, spec);
+  return {std::move(spec), std::move(model), std::move(files)};
+}
+
+const std::string& contents(const Emitted& e, const std::string& suffix) {
+  for (const GeneratedFile& f : e.files)
+    if (f.name == e.model.prefix + suffix) return f.contents;
+  throw std::logic_error("no " + suffix);
+}
+
+int occurrences(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+void write_all(const Emitted& e, const TempDir& dir) {
+  for (const GeneratedFile& f : e.files) dir.write(f.name, f.contents);
+}
+
+// The 3-input cross-track controller without its robot, and a second output that mirrors the
+// first (each rule's conclusion on the opposite term): a 3-input, 2-output controller.
+Spec three_input_two_outputs() {
+  Spec spec = load_spec("specs/examples/three_input_cross_track.yaml");
+  spec.robot.reset();
+  OutputVariable mirror = spec.outputs[0];
+  mirror.name = "omega_mirror";
+  spec.outputs.push_back(mirror);
+  const int terms = static_cast<int>(mirror.terms.size());
+  for (Rule& rule : spec.rules) {
+    Conclusion c = rule.conclusions.at(0);
+    c.output = 1;
+    c.term = terms - 1 - c.term;
+    rule.conclusions.push_back(c);
+  }
+  return spec;
+}
+
+TEST(ImportedFirmware, CarriesNoRobotUnlessRolesAreGiven) {
+  const Spec imported = interop::import_file(kFuzzyliteExamples + "/takagi-sugeno/octave/sugeno_tip_calculator.fll");
+  EXPECT_FALSE(imported.robot.has_value());
+  const std::string yaml = interop::spec_to_yaml(imported);
+  EXPECT_EQ(yaml.find("robot:"), std::string::npos) << yaml;
+  EXPECT_EQ(yaml.find("guidance:"), std::string::npos) << yaml;
+}
+
+TEST(ImportedFirmware, StepTakesTheSpecsInputsAndReturnsEveryOutputByName) {
+  const Emitted e = emit(load_spec(kTip));
+  EXPECT_FALSE(e.model.has_kinematics);
+  ASSERT_EQ(e.model.outputs.size(), 3u);
+  const std::string& header = contents(e, "_flc.h");
+  EXPECT_NE(header.find("void sugeno_tip_calculator_flc_step(int16_t FoodQuality_q, int16_t Service_q, "
+                        "sugeno_tip_calculator_flc_output_t *out);"),
+            std::string::npos)
+      << header;
+  for (const char* field : {"int16_t CheapTip_q;", "int16_t AverageTip_q;", "int16_t GenerousTip_q;"})
+    EXPECT_NE(header.find(field), std::string::npos) << field;
+  // The firmware (the model header carries flcgen's generic model, kinematics included).
+  for (const GeneratedFile& f : e.files) {
+    if (f.name.find("_model") != std::string::npos) continue;
+    EXPECT_EQ(f.contents.find("wheel"), std::string::npos) << f.name << " still has the robot's wheels";
+    EXPECT_EQ(f.contents.find("omega"), std::string::npos) << f.name << " still names the paper's output";
+    EXPECT_EQ(f.contents.find("velocity"), std::string::npos) << f.name;
+  }
+  // Each output in its own Q format, the format its range asks for.
+  EXPECT_NE(header.find("#define SUGENO_TIP_CALCULATOR_FLC_CHEAPTIP_FRACTION_BITS 10"), std::string::npos) << header;
+  // One cell search, then one table per output.
+  const std::string& source = contents(e, "_flc.c");
+  EXPECT_EQ(occurrences(source, "_flc_locate_FoodQuality("), 2);  // its definition and its one call
+  EXPECT_EQ(occurrences(source, "static const int16_t table["), 3);
+}
+
+TEST(PaperFirmware, KeepsItsKinematics) {
+  const Emitted e = emit(load_spec("tuning/nguyen_vu_2021.tuned.yaml"));
+  EXPECT_TRUE(e.model.has_kinematics);
+  EXPECT_NE(contents(e, "_flc.h").find("wheel_right_q"), std::string::npos);
+}
+
+TEST(MultiOutputFirmware, IsRefusedWithARobotNamingTheKey) {
+  Spec spec = load_spec(kTip);
+  spec.robot = interop::placeholder_robot();
+  try {
+    resolve_fixed_point(spec, "0");
+    ADD_FAILURE() << "a robot on 3 outputs was accepted";
+  } catch (const SpecError& e) {
+    EXPECT_NE(e.message().find("3 outputs: remove its 'robot:' section"), std::string::npos) << e.message();
+  }
+}
+
+TEST(MultiOutputFirmware, NamesTheOutputWhoseDefaultIsNaN) {
+  Spec spec = load_spec(kTip);
+  spec.outputs[1].default_value = std::nan("");
+  try {
+    resolve_fixed_point(spec, "0");
+    ADD_FAILURE() << "a NaN default was accepted";
+  } catch (const SpecError& e) {
+    EXPECT_EQ(e.message().rfind("output 'AverageTip': its default is NaN", 0), 0u) << e.message();
+  }
+}
+
+// Every output within the spec's tolerance of the float engine (on that output's controller).
+void expect_within_tolerance(const Emitted& e) {
+  const std::vector<OutputAccuracy> accuracy = output_accuracy(e.model, e.spec);
+  ASSERT_EQ(accuracy.size(), e.spec.outputs.size());
+  for (const OutputAccuracy& a : accuracy) {
+    EXPECT_GT(a.points, 1000);
+    EXPECT_LE(a.error.max_lsb, e.model.tolerance_lsb) << a.name;
+    ::testing::Test::RecordProperty(a.name + "_max_error_lsb", std::to_string(a.error.max_lsb));
+  }
+}
+
+TEST(MultiOutputHostCheck, OneInputTwoOutputsOnEveryCode) {
+  const Emitted e = emit(load_spec(kObstacle));
+  const TempDir dir;
+  write_all(e, dir);
+  const HostCheckResult result = run_host_check(e.model, dir.path().string(), 2, 0);
+  EXPECT_EQ(result.vectors, 65536u);
+  EXPECT_EQ(result.mismatches, 0u) << result.first_mismatch;
+  expect_within_tolerance(e);
+}
+
+TEST(MultiOutputHostCheck, TwoInputsThreeOutputsOnKnotsAndRandomVectors) {
+  const Emitted e = emit(load_spec(kTip));
+  const TempDir dir;
+  write_all(e, dir);
+  std::uint64_t combinations = 1;
+  for (const FixedAxis& axis : e.model.axes) combinations *= 3 * axis.knots.size();
+  const HostCheckResult result = run_host_check(e.model, dir.path().string(), 2, 4000000);
+  EXPECT_EQ(result.vectors, combinations + 4000000u);
+  EXPECT_EQ(result.mismatches, 0u) << result.first_mismatch;
+  expect_within_tolerance(e);
+}
+
+TEST(MultiOutputHostCheck, ThreeInputsTwoOutputsOnKnotsAndRandomVectors) {
+  const Emitted e = emit(three_input_two_outputs());
+  ASSERT_EQ(e.model.outputs.size(), 2u);
+  const TempDir dir;
+  write_all(e, dir);
+  const HostCheckResult result = run_host_check(e.model, dir.path().string(), 2, 4000000);
+  EXPECT_GE(result.vectors, 4000000u);
+  EXPECT_EQ(result.mismatches, 0u) << result.first_mismatch;
+  expect_within_tolerance(e);
+  // The mirror's table is the first one's, negated: the rules conclude on opposite terms.
+  for (size_t i = 0; i < e.model.outputs[0].table.size(); ++i)
+    ASSERT_NEAR(e.model.outputs[1].table[i], -e.model.outputs[0].table[i], 1) << i;
+}
+
+// The check can fail: one table entry of the emitted C changed by one LSB is found.
+TEST(MultiOutputHostCheck, FindsAPlantedOneLsbChange) {
+  const Emitted e = emit(load_spec(kObstacle));
+  const TempDir dir;
+  write_all(e, dir);
+  std::string source = contents(e, "_flc.c");
+  const std::string needle = "static const int16_t table[";
+  const size_t table = source.rfind(needle);  // tsSteer's, the second output
+  const size_t entry = source.find("*/\n    ", source.find('{', table)) + 7;  // after the row's label
+  const size_t end = source.find(',', entry);
+  const int code = std::stoi(source.substr(entry, end - entry));
+  source.replace(entry, end - entry, std::to_string(code + 1));
+  dir.write(e.model.prefix + "_flc.c", source);
+  const HostCheckResult result = run_host_check(e.model, dir.path().string(), 2, 0);
+  EXPECT_GT(result.mismatches, 0u);
+  EXPECT_NE(result.first_mismatch.find("obstacle_q="), std::string::npos) << result.first_mismatch;
+}
+
+}  // namespace
+}  // namespace flcgen
