@@ -124,6 +124,54 @@ list outputs_data(const ResolvedModel& model) {
   return outputs;
 }
 
+// The part of fixed_model.hpp between its wide markers: the model for 4 to 8 inputs.
+std::string wide_model_source() {
+  const std::string& text = embedded_file("fixed_model.hpp");
+  const std::string begin = "// FLCGEN-MODEL-WIDE-BEGIN\n", end = "// FLCGEN-MODEL-WIDE-END";
+  const size_t from = text.find(begin), to = text.find(end);
+  if (from == std::string::npos || to == std::string::npos) throw std::logic_error("fixed_model.hpp lost its wide markers");
+  return text.substr(from + begin.size(), to - from - begin.size());
+}
+
+// The interpolation of 4 to 8 axes, stage by stage as the templates write 3: along the last axis
+// exact in 32 bits (scale 2^16), along each middle axis exact in 64 bits and rounded back to
+// 2^16, along the first exact in 64 bits (scale 2^33) and rounded once more. Stage k's values are
+// v<k>_<i>; value i of the first stage reads the corner whose axes 0..n-2 step as i's bits do
+// (the first axis the highest bit).
+std::string wide_interpolation(const ResolvedModel& model) {
+  const size_t n = model.axes.size();
+  const std::string prefix = model.prefix;
+  std::string out;
+  const auto t = [](size_t a) { return "t" + std::to_string(a); };
+  const auto one_minus = [](size_t a) { return "one_minus_t" + std::to_string(a); };
+  const size_t last = n - 1;
+  out += "\n  /* Along " + model.axes[last].name + ": scale 2^16, exact in 32 bits. */";
+  for (size_t i = 0; i < (size_t{1} << last); ++i) {
+    long offset = 0;
+    for (size_t a = 0; a < last; ++a)
+      if ((i >> (last - 1 - a)) & 1) offset += model.axes[a].stride;
+    const long next = offset + model.axes[last].stride;
+    out += "\n  const int32_t v0_" + std::to_string(i) + " = (z[" + std::to_string(offset) + "] * " + one_minus(last) +
+           ") + (z[" + std::to_string(next) + "] * " + t(last) + ");";
+  }
+  size_t stage = 0;
+  for (size_t a = last; a-- > 1;) {
+    out += "\n  /* Along " + model.axes[a].name + ": exact in 64 bits, rounded back to a scale of 2^16. */";
+    for (size_t i = 0; i < (size_t{1} << a); ++i) {
+      const std::string p = "v" + std::to_string(stage) + "_" + std::to_string(2 * i);
+      const std::string q = "v" + std::to_string(stage) + "_" + std::to_string(2 * i + 1);
+      out += "\n  const int32_t v" + std::to_string(stage + 1) + "_" + std::to_string(i) + " = (int32_t)" + prefix +
+             "_flc_round_shift64(((int64_t)" + p + " * " + one_minus(a) + ") + ((int64_t)" + q + " * " + t(a) + "), 16u);";
+    }
+    ++stage;
+  }
+  out += "\n  /* Along " + model.axes[0].name + ": scale 2^33, exact in 64 bits; rounded once more. */";
+  out += "\n  const int64_t s = ((int64_t)v" + std::to_string(stage) + "_0 * one_minus_t0) + ((int64_t)v" +
+         std::to_string(stage) + "_1 * t0);";
+  out += "\n  return " + prefix + "_flc_round_to_int16(s, 33u);";
+  return out;
+}
+
 // Everything the templates print, computed here: templates hold no logic.
 data template_data(const ResolvedModel& model, const Spec& spec) {
   data d;
@@ -137,11 +185,16 @@ data template_data(const ResolvedModel& model, const Spec& spec) {
   d.set("GUARD", upper_case(prefix) + "_FLC_H");
   d.set("grid_reason", model.grid_reason);
   const size_t n = model.axes.size();
-  d.set("dimension_text", n == 1 ? "1-D" : n == 2 ? "2-D" : "3-D");
-  d.set("interpolation_text", n == 1 ? "linear" : n == 2 ? "bilinear" : "trilinear");
+  d.set("dimension_text", n == 1 ? "1-D" : n == 2 ? "2-D" : n == 3 ? "3-D" : std::to_string(n) + "-D");
+  d.set("interpolation_text", n == 1 ? "linear" : n == 2 ? "bilinear" : n == 3 ? "trilinear" : "multilinear");
   d.set("one_axis", n == 1);
   d.set("two_axes", n == 2);
   d.set("three_axes", n == 3);
+  d.set("wide_axes", n > 3);
+  d.set("middle_axes", n >= 3);
+  d.set("model_code_function", n > 3 ? "wide_code" : "omega_code");
+  d.set("wide_model", n > 3 ? wide_model_source() : std::string());
+  if (n > 3) d.set("wide_interpolation", wide_interpolation(model));
   d.set("axis_count", std::to_string(n));
 
   list axes;

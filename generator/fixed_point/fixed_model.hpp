@@ -129,4 +129,32 @@ inline Output step(const Controller& controller, const std::int16_t* codes, std:
   return {omega, wheel(forward - turn), wheel(forward + turn)};
 }
 // FLCGEN-MODEL-END
+// FLCGEN-MODEL-WIDE-BEGIN
+// omega_code for 4 to 8 inputs (the generic firmware, no kinematics): the same stages, with room
+// for 2^8 corners; every axis between the first and the last is a middle axis.
+inline std::int16_t wide_code(const Controller& controller, const std::int16_t* codes) {
+  const int n = controller.axis_count;
+  Cell cells[8];
+  int base = 0;
+  for (int a = 0; a < n; ++a) {
+    cells[a] = locate(controller.axes[a], codes[a], fraction_bits(controller, a));
+    base += cells[a].index * controller.axes[a].stride;
+  }
+  std::int64_t values[256];
+  for (int corner = 0; corner < (1 << n); ++corner) {
+    int offset = base;
+    for (int a = 0; a < n; ++a)
+      if ((corner >> (n - 1 - a)) & 1) offset += controller.axes[a].stride;
+    values[corner] = controller.table[offset];
+  }
+  for (int a = n - 1; a >= 0; --a) {
+    for (int k = 0; k < (1 << a); ++k) {
+      std::int64_t v = blend(values[2 * k], values[2 * k + 1], cells[a], fraction_bits(controller, a));
+      if (a > 0 && a < n - 1) v = (v + (std::int64_t{1} << 15)) >> 16;
+      values[k] = v;
+    }
+  }
+  return static_cast<std::int16_t>((values[0] + (std::int64_t{1} << 32)) >> 33);
+}
+// FLCGEN-MODEL-WIDE-END
 }  // namespace flcgen::fixed

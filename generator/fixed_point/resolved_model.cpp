@@ -45,7 +45,8 @@ QFormat output_format_of(const Spec& spec) {
 
 namespace {
 
-constexpr int kMaxAxes = 3;
+constexpr int kMaxAxes = kMaxTableInputs;
+constexpr int kMaxRobotAxes = 3;  // the robot's templates
 constexpr size_t kMaxBins = 4096;  // bytes of one axis's cell map
 
 std::string quoted(const std::string& s) { return "'" + s + "'"; }
@@ -217,7 +218,7 @@ std::pair<std::vector<size_t>, double> worst_cell(const ResolvedModel& model) {
   const FixedController fixed(model);
   const Engine engine(model.quantized_spec);
   const size_t n = model.axes.size();
-  constexpr int kPerCell = 9;
+  const int kPerCell = n <= 3 ? 9 : 3;
   std::vector<size_t> cell(n, 0), worst(n, 0);
   std::vector<int> sample(n, 0);
   std::int16_t codes[kMaxAxes] = {};
@@ -255,7 +256,8 @@ std::pair<std::vector<size_t>, double> worst_cell(const ResolvedModel& model) {
 double max_error_lsb(const ResolvedModel& model) {
   const FixedController fixed(model);
   const Engine engine(model.quantized_spec);
-  const int samples = model.axes.size() == 1 ? 20001 : model.axes.size() == 2 ? 301 : 41;
+  const size_t n = model.axes.size();
+  const int samples = n == 1 ? 20001 : n == 2 ? 301 : n == 3 ? 41 : n == 4 ? 15 : n == 5 ? 9 : 5;
   std::vector<int> pick(model.axes.size(), 0);
   std::int16_t codes[kMaxAxes] = {};
   double x[kMaxAxes] = {};
@@ -520,10 +522,12 @@ bool same_grid(const FixedAxis& a, const FixedAxis& b) {
 ResolvedModel resolve_fixed_point(const Spec& spec, const std::string& spec_sha256) {
   const FixedPointSection section = spec.fixed_point ? *spec.fixed_point : FixedPointSection{};
   const SourceLocation where = spec.fixed_point ? section.where : SourceLocation{spec.source_path, 1, 1};
-  if (spec.inputs.size() > static_cast<size_t>(kMaxAxes)) {
+  const size_t max_inputs = static_cast<size_t>(spec.robot ? kMaxRobotAxes : kMaxAxes);
+  if (spec.inputs.size() > max_inputs) {
     double entries = 1;
     for (const InputVariable& input : spec.inputs) entries *= static_cast<double>(input.terms.size() + 1);
-    throw SpecError(where, "the lookup-table generator handles 1 to 3 inputs; this spec has " +
+    throw SpecError(where, "the lookup-table generator handles 1 to " + std::to_string(max_inputs) + " inputs" +
+                               (spec.robot ? " with the robot's kinematics (8 without)" : "") + "; this spec has " +
                                std::to_string(spec.inputs.size()) + " (a knots table would need about " +
                                format_number(entries * 2) + " bytes)");
   }

@@ -96,7 +96,10 @@ struct ResolvedModel {
   }
 };
 
-// Throws SpecError when the controller cannot be generated (more than 3 inputs, a table that
+// The most inputs of a table controller: 3 with the robot's kinematics, 8 without.
+constexpr int kMaxTableInputs = 8;
+
+// Throws SpecError when the controller cannot be generated (too many inputs, a table that
 // cannot meet the tolerance within max_table_bytes, ...).
 ResolvedModel resolve_fixed_point(const Spec& spec, const std::string& spec_sha256);
 
@@ -114,12 +117,15 @@ class FixedController {
   fixed::Output step(const std::int16_t* codes, std::int16_t separate_velocity_code = 0) const {
     return fixed::step(controller_, codes, separate_velocity_code);
   }
-  std::int16_t omega(const std::int16_t* codes) const { return fixed::omega_code(controller_, codes); }
+  std::int16_t omega(const std::int16_t* codes) const { return code_of(controller_, codes); }
   // Output o of the controller (0 is omega's table).
-  std::int16_t output(size_t o, const std::int16_t* codes) const { return fixed::omega_code(outputs_[o], codes); }
+  std::int16_t output(size_t o, const std::int16_t* codes) const { return code_of(outputs_[o], codes); }
   size_t output_count() const { return outputs_.size(); }
 
  private:
+  static std::int16_t code_of(const fixed::Controller& c, const std::int16_t* codes) {
+    return c.axis_count <= 3 ? fixed::omega_code(c, codes) : fixed::wide_code(c, codes);
+  }
   std::vector<fixed::Axis> axes_;
   fixed::Controller controller_;
   std::vector<fixed::Controller> outputs_;

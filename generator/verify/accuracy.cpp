@@ -38,6 +38,16 @@ std::vector<std::int16_t> axis_codes(const FixedAxis& axis, int grid_points) {
   return {codes.begin(), codes.end()};
 }
 
+// Beyond 4 inputs: the knots and the midpoints of the cells.
+std::vector<std::int16_t> knot_codes(const FixedAxis& axis) {
+  std::set<std::int32_t> codes;
+  for (size_t k = 0; k < axis.knots.size(); ++k) {
+    codes.insert(std::clamp(axis.knots[k], axis.min_code, axis.max_code));
+    if (k + 1 < axis.knots.size()) codes.insert(std::clamp((axis.knots[k] + axis.knots[k + 1]) / 2, axis.min_code, axis.max_code));
+  }
+  return {codes.begin(), codes.end()};
+}
+
 }  // namespace
 
 FixedSimulationController::FixedSimulationController(const ResolvedModel& model) : model_(model), fixed_(model) {}
@@ -96,8 +106,9 @@ std::vector<OutputAccuracy> output_accuracy(const ResolvedModel& model, const Sp
   const FixedController fixed(model);
   std::vector<std::vector<std::int16_t>> codes;
   // Fewer points per axis with more inputs: about 10^6 points in all.
-  const int per_axis = model.axes.size() == 1 ? grid_points : model.axes.size() == 2 ? grid_points : 101;
-  for (const FixedAxis& axis : model.axes) codes.push_back(axis_codes(axis, per_axis));
+  const size_t n = model.axes.size();
+  const int per_axis = n <= 2 ? grid_points : n == 3 ? 101 : n == 4 ? 11 : 3;
+  for (const FixedAxis& axis : model.axes) codes.push_back(n <= 4 ? axis_codes(axis, per_axis) : knot_codes(axis));
   std::vector<OutputAccuracy> result;
   for (size_t o = 0; o < model.outputs.size(); ++o) {
     const ResolvedOutput& output = model.outputs[o];
@@ -105,8 +116,8 @@ std::vector<OutputAccuracy> output_accuracy(const ResolvedModel& model, const Sp
     const Engine written(spec.outputs.size() == 1 ? spec : single_output_spec(spec, static_cast<int>(o)));
     ErrorAccumulator error(q_resolution(output.format)), error_spec(q_resolution(output.format));
     std::vector<size_t> pick(codes.size(), 0);
-    std::int16_t in[3] = {};
-    double x[3] = {};
+    std::int16_t in[kMaxTableInputs] = {};
+    double x[kMaxTableInputs] = {};
     OutputAccuracy row{output.name, output.unit, 0, {}, {}};
     for (;;) {
       for (size_t a = 0; a < codes.size(); ++a) {

@@ -169,7 +169,8 @@ INSTANTIATE_TEST_SUITE_P(Specs, GeneratedSources,
                                            "tests/fpga/specs/one_input_uniform.yaml", "tests/fpga/specs/two_input_uniform.yaml",
                                            "tests/codegen/specs/sugeno_tip_calculator.yaml",
                                            "tests/codegen/specs/obstacle_avoidance.yaml",
-                                           "tests/codegen/specs/three_input_no_robot.yaml"));
+                                           "tests/codegen/specs/three_input_no_robot.yaml",
+                                           "tests/codegen/specs/four_input_no_robot.yaml"));
 
 // verify's float baseline, held to the same flags (and -Wdouble-promotion, as verify builds it):
 // triangles, trapezoids, shoulders, product and min AND, 1 to 3 inputs.

@@ -1,5 +1,6 @@
 // The lookup-table generator's input count: the float engine evaluates any number of inputs, the
-// generator 1 to 3, and a fourth input gets a refusal that says how big the table would be.
+// generator 1 to 3 for the robot's firmware (1 to 8 without, tests/codegen/multi_output_test.cpp),
+// and a fourth input with the robot gets a refusal that says how big the table would be.
 #include <gtest/gtest.h>
 
 #include "fixed_point/resolved_model.hpp"
@@ -42,7 +43,8 @@ TEST(InputCount, TheGeneratorRefusesFourInputsWithTheTableSizeItWouldNeed) {
     FAIL() << "a 4-input spec was accepted";
   } catch (const SpecError& e) {
     // (3+1) * (2+1) * (3+1) * (3+1) entries of 2 bytes.
-    EXPECT_NE(std::string(e.what()).find("handles 1 to 3 inputs; this spec has 4 (a knots table would need about 384 bytes)"),
+    EXPECT_NE(std::string(e.what()).find("handles 1 to 3 inputs with the robot's kinematics (8 without); this spec has 4 (a knots "
+                                          "table would need about 384 bytes)"),
               std::string::npos)
         << e.what();
   }

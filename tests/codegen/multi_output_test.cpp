@@ -54,11 +54,8 @@ void write_all(const Emitted& e, const TempDir& dir) {
   for (const GeneratedFile& f : e.files) dir.write(f.name, f.contents);
 }
 
-// The 3-input cross-track controller without its robot, and a second output that mirrors the
-// first (each rule's conclusion on the opposite term): a 3-input, 2-output controller.
-Spec three_input_two_outputs() {
-  Spec spec = load_spec("specs/examples/three_input_cross_track.yaml");
-  spec.robot.reset();
+// A second output that mirrors the first (each rule's conclusion on the opposite term).
+Spec with_mirror(Spec spec) {
   OutputVariable mirror = spec.outputs[0];
   mirror.name = "omega_mirror";
   spec.outputs.push_back(mirror);
@@ -70,6 +67,13 @@ Spec three_input_two_outputs() {
     rule.conclusions.push_back(c);
   }
   return spec;
+}
+
+// The 3-input cross-track controller without its robot, with the mirror: 3 inputs, 2 outputs.
+Spec three_input_two_outputs() {
+  Spec spec = load_spec("specs/examples/three_input_cross_track.yaml");
+  spec.robot.reset();
+  return with_mirror(spec);
 }
 
 TEST(ImportedFirmware, CarriesNoRobotUnlessRolesAreGiven) {
@@ -179,6 +183,55 @@ TEST(MultiOutputHostCheck, ThreeInputsTwoOutputsOnKnotsAndRandomVectors) {
   // The mirror's table is the first one's, negated: the rules conclude on opposite terms.
   for (size_t i = 0; i < e.model.outputs[0].table.size(); ++i)
     ASSERT_NEAR(e.model.outputs[1].table[i], -e.model.outputs[0].table[i], 1) << i;
+}
+
+// Four inputs (the fourth tested by no rule) and two outputs: a 4-D table per output, the
+// multilinear interpolation written stage by stage, against the host model's wide_code; and the
+// arithmetic against the 3-input controller's, which the untested input must not move by more
+// than the extra middle-axis rounding (1 LSB).
+TEST(MultiOutputHostCheck, FourInputsTwoOutputsOnKnotsAndRandomVectors) {
+  const Emitted e = emit(with_mirror(load_spec("tests/codegen/specs/four_input_no_robot.yaml")));
+  ASSERT_EQ(e.model.axes.size(), 4u);
+  ASSERT_EQ(e.model.outputs.size(), 2u);
+  const TempDir dir;
+  write_all(e, dir);
+  std::uint64_t combinations = 1;
+  for (const FixedAxis& axis : e.model.axes) combinations *= 3 * axis.knots.size();
+  const HostCheckResult result = run_host_check(e.model, dir.path().string(), 2, 2000000);
+  EXPECT_EQ(result.vectors, combinations + 2000000u);
+  EXPECT_EQ(result.mismatches, 0u) << result.first_mismatch;
+  expect_within_tolerance(e);
+
+  const Emitted three = emit(load_spec("tests/codegen/specs/three_input_no_robot.yaml"));
+  const FixedController four_inputs(e.model), three_inputs(three.model);
+  std::uint32_t state = 7;
+  int differ = 0;
+  for (int i = 0; i < 200000; ++i) {
+    std::int16_t codes[4];
+    for (std::int16_t& code : codes) {
+      state = state * 1664525u + 1013904223u;
+      code = static_cast<std::int16_t>(state >> 16);
+    }
+    const int d = four_inputs.output(0, codes) - three_inputs.output(0, codes);
+    ASSERT_LE(std::abs(d), 1) << codes[0] << " " << codes[1] << " " << codes[2] << " " << codes[3];
+    differ += d != 0;
+  }
+  RecordProperty("differ_by_1_lsb", differ);
+}
+
+TEST(InputCount, EightInputsAreTheTableLimitWithoutARobot) {
+  Spec spec = load_spec("tests/codegen/specs/four_input_no_robot.yaml");
+  for (int extra = 0; extra < 5; ++extra) {
+    InputVariable copy = spec.inputs[3];
+    copy.name = "spare" + std::to_string(extra);
+    spec.inputs.push_back(copy);
+  }
+  try {
+    resolve_fixed_point(spec, "0");
+    ADD_FAILURE() << "9 inputs were accepted";
+  } catch (const SpecError& e) {
+    EXPECT_NE(e.message().find("handles 1 to 8 inputs; this spec has 9"), std::string::npos) << e.message();
+  }
 }
 
 // The check can fail: one table entry of the emitted C changed by one LSB is found.
