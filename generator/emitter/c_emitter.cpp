@@ -105,6 +105,8 @@ list outputs_data(const ResolvedModel& model) {
     x.set("NAME", upper_case(out.name));
     x.set("field", out.name + "_q");
     x.set("unit", out.unit);
+    x.set("unit_paren", out.unit.empty() ? std::string() : " (" + out.unit + ")");
+    x.set("unit_suffix", out.unit.empty() ? std::string() : " " + out.unit);
     x.set("format", out.format.name());
     x.set("format_fraction_bits", std::to_string(out.format.fraction_bits));
     x.set("scale", scale_of(out.format));
@@ -206,6 +208,8 @@ data template_data(const ResolvedModel& model, const Spec& spec) {
     x.set("name", axis.name);
     x.set("NAME", upper_case(axis.name));
     x.set("unit", axis.unit);
+    x.set("unit_paren", axis.unit.empty() ? std::string() : " (" + axis.unit + ")");
+    x.set("unit_suffix", axis.unit.empty() ? std::string() : " " + axis.unit);
     x.set("param", axis.name + "_q");
     x.set("format", axis.format.name());
     x.set("format_fraction_bits", std::to_string(axis.format.fraction_bits));
