@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <regex>
 
 #include "common/sha256.hpp"
 #include "emitter/c_emitter.hpp"
@@ -232,6 +233,41 @@ TEST(InputCount, EightInputsAreTheTableLimitWithoutARobot) {
   } catch (const SpecError& e) {
     EXPECT_NE(e.message().find("handles 1 to 8 inputs; this spec has 9"), std::string::npos) << e.message();
   }
+}
+
+// As a user runs it: import a fuzzylite example, generate, verify; every step exits 0 and the
+// firmware folder holds the three files.
+TEST(MultiOutputCli, ImportGenerateVerify) {
+  const TempDir dir;
+  const std::string source = kFuzzyliteExamples + "/hybrid/ObstacleAvoidance.fll";
+  ASSERT_EQ(test_support::run_flcgen(dir, "import " + source + " -o imported.yaml").exit_code, 0);
+  std::string yaml = read_text(dir.file("imported.yaml"));
+  EXPECT_EQ(yaml.find("robot:"), std::string::npos);
+  // fuzzylite's NaN defaults are refused with the output, the place and the key, and nothing is written.
+  const test_support::FlcgenRun nan = test_support::run_flcgen(dir, "generate imported.yaml -o fw");
+  EXPECT_EQ(nan.exit_code, 2) << nan.err;
+  EXPECT_NE(nan.err.find("imported.yaml:"), std::string::npos) << nan.err;
+  EXPECT_TRUE(std::regex_search(nan.err, std::regex("imported\\.yaml:[0-9]+:[0-9]+: output 'mSteer': its default is NaN")))
+      << nan.err;
+  EXPECT_NE(nan.err.find("set 'default:'"), std::string::npos) << nan.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("fw")));
+  // With the defaults set and a 16 LSB tolerance it generates and verifies.
+  for (size_t at; (at = yaml.find("default: .nan")) != std::string::npos;) yaml.replace(at, 13, "default: 0.5");
+  yaml = test_support::replace_once(yaml, "\nconventions:", "\nfixed_point: {tolerance_lsb: 16}\n\nconventions:");
+  dir.write("imported.yaml", yaml);
+  const test_support::FlcgenRun generate = test_support::run_flcgen(dir, "generate imported.yaml -o fw");
+  ASSERT_EQ(generate.exit_code, 0) << generate.err;
+  EXPECT_NE(generate.err.find("2 outputs, 1 input"), std::string::npos) << generate.err;
+  for (const char* file : {"fw/ObstacleAvoidance_flc.h", "fw/ObstacleAvoidance_flc.c", "fw/ObstacleAvoidance_flc_model.hpp"})
+    EXPECT_TRUE(std::filesystem::exists(dir.file(file))) << file;
+  const test_support::FlcgenRun verify = test_support::run_flcgen(dir, "verify imported.yaml --threads 2");
+  EXPECT_EQ(verify.exit_code, 0) << verify.out << verify.err;
+  EXPECT_NE(verify.out.find("65536 vectors, 0 mismatches (C vs host model, 2 outputs)"), std::string::npos) << verify.out;
+  // The Verilog backend is the robot's: refused by name, nothing written.
+  const test_support::FlcgenRun verilog = test_support::run_flcgen(dir, "generate imported.yaml --target verilog -o hw");
+  EXPECT_EQ(verilog.exit_code, 2) << verilog.err;
+  EXPECT_NE(verilog.err.find("declares no 'robot:' section"), std::string::npos) << verilog.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("hw")));
 }
 
 // The check can fail: one table entry of the emitted C changed by one LSB is found.
