@@ -119,6 +119,9 @@ add_library(flcgen_core STATIC
   simulation/metrics/metrics.cpp
   simulation/control/pid.cpp
   simulation/loop/closed_loop.cpp
+  simulation/loop/loop_file.cpp
+  simulation/loop/wired_controller.cpp
+  simulation/loop/loop_report.cpp
 )
 target_include_directories(flcgen_core PUBLIC generator tuning simulation)
 target_link_libraries(flcgen_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json PkgConfig::NLOPT_CXX

@@ -32,7 +32,8 @@ std::vector<std::vector<double>> read_points_text(const std::string& text, const
 
 struct SimulateOptions {
   std::string spec_path;
-  std::string scenario_path;
+  std::string scenario_path;  // the robot's path (the paper's loop), or
+  std::string loop_path;      // a loop file: any plant, wired to the spec's inputs and outputs
   std::vector<double> speeds_mps = {0.3, 0.6, 1.2};
   std::string plant = "ideal";
   int trials = 0;  // 0: 1 for the ideal plant, 30 for the realistic one

@@ -51,6 +51,14 @@ void check_run_lengths(const std::vector<Scenario>& scenarios, const std::vector
     }
 }
 
+void check_loop_length(const std::string& loop_path, double duration_s, double period_s, long max_steps) {
+  const double steps = std::round(duration_s / period_s);
+  if (!(steps <= static_cast<double>(max_steps)))
+    throw std::invalid_argument(loop_path + ": a run of " + short_number(duration_s) + " s takes " + count_text(steps) +
+                                " control periods of " + format_number(period_s) + " s, more than the limit of " +
+                                std::to_string(max_steps) + " (raise it with --max-steps)");
+}
+
 void check_grid_size(int points_per_input, size_t inputs, long max_points) {
   const double points = std::pow(static_cast<double>(points_per_input), static_cast<double>(inputs));
   if (points > static_cast<double>(max_points))

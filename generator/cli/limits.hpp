@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace flcgen {
@@ -20,6 +21,10 @@ void check_speeds(const std::vector<double>& speeds_mps);
 // period or more than max_steps.
 void check_run_lengths(const std::vector<Scenario>& scenarios, const std::vector<double>& speeds_mps, double period_s,
                        long max_steps);
+
+// Throws std::invalid_argument, naming the loop file, the duration, the run's control periods
+// and the limit, when a loop file's run would take more than max_steps periods.
+void check_loop_length(const std::string& loop_path, double duration_s, double period_s, long max_steps);
 
 // Throws std::invalid_argument when `--grid points_per_input` over `inputs` inputs is more than
 // max_points points.

@@ -110,7 +110,10 @@ int run_command_line(int argc, char** argv) {
   SimulateOptions simulate;
   CLI::App* sim_cmd = app.add_subcommand("simulate", "Closed-loop simulation; prints the paper's Table 3 layout");
   sim_cmd->add_option("spec", simulate.spec_path, "Controller spec (YAML)")->required();
-  sim_cmd->add_option("--scenario", simulate.scenario_path, "Scenario (YAML)")->required();
+  auto* sim_scenario = sim_cmd->add_option("--scenario", simulate.scenario_path, "Scenario (YAML): the robot's path");
+  auto* sim_loop = sim_cmd->add_option("--loop", simulate.loop_path, "Loop file (YAML): any plant, wired to the spec (docs/loops.md)");
+  sim_scenario->excludes(sim_loop);
+  sim_loop->excludes(sim_scenario);
   sim_cmd->add_option("--speeds", simulate.speeds_mps, "Reference speeds in m/s")->delimiter(',');
   sim_cmd->add_option("--plant", simulate.plant, "ideal or realistic")->check(CLI::IsMember({"ideal", "realistic"}));
   sim_cmd->add_option("--trials", simulate.trials, "Seeded trials per speed (default 1, or 30 for realistic)")

@@ -11,6 +11,7 @@
 #include "fixed_point/resolved_model.hpp"
 #include "spec/spec_loader.hpp"
 #include "verify/accuracy.hpp"
+#include "loop/loop_report.hpp"
 
 namespace flcgen {
 
@@ -61,9 +62,39 @@ int simulate_with(const SimulateOptions& options, const Spec& spec, const Scenar
   return 0;
 }
 
+// `simulate SPEC --loop LOOP`: the spec's float engine in a loop file's closed loop, beside the
+// loop's PID baseline. The trace files are written as one set: all of them or none.
+int run_simulate_loop(const SimulateOptions& options) {
+  const Spec spec = load_spec(options.spec_path);
+  if (options.controller != "float")
+    throw std::invalid_argument("simulate --loop: only --controller float is supported yet (the fixed-point host model "
+                                "has no pre- and post-stages)");
+  if (!options.plot_dir.empty()) throw std::invalid_argument("simulate --loop: --plot is not supported yet; use --csv");
+  const sim::LoopDescription loop = sim::load_loop_file(options.loop_path, sim::controller_signature(spec), spec.control_period_s);
+  check_loop_length(options.loop_path, loop.duration_s, spec.control_period_s, options.max_steps);
+  OutputSet outputs;
+  outputs.add_input(options.spec_path);
+  outputs.add_input(options.loop_path);
+  if (!options.csv_dir.empty()) outputs.stage_folder(options.csv_dir);
+  const sim::LoopReport report = sim::simulate_loop(spec, loop, !options.csv_dir.empty());
+  if (!options.csv_dir.empty()) {
+    outputs.add_file(options.csv_dir + "/" + loop.name + ".flc.csv", sim::loop_trace_csv(loop, report, false));
+    if (report.pid) outputs.add_file(options.csv_dir + "/" + loop.name + ".pid.csv", sim::loop_trace_csv(loop, report, true));
+  }
+  outputs.commit();
+  if (options.json)
+    std::cout << sim::loop_report_json(loop, report).dump(2) << "\n";
+  else
+    std::cout << sim::format_loop_report(loop, report);
+  return 0;
+}
+
 }  // namespace
 
 int run_simulate(const SimulateOptions& options) {
+  if (!options.loop_path.empty()) return run_simulate_loop(options);
+  if (options.scenario_path.empty())
+    throw std::invalid_argument("simulate: expected --scenario FILE (the robot's path) or --loop FILE (a closed loop of any plant)");
   const Spec spec = load_spec(options.spec_path);
   const Scenario scenario = load_scenario(options.scenario_path);
   ControllerInputMap::from_spec(spec);  // fail early with the spec's message

@@ -1,0 +1,147 @@
+#include "loop/loop_report.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "common/number_format.hpp"
+#include "fuzzy/engine.hpp"
+#include "loop/wired_controller.hpp"
+
+namespace flcgen::sim {
+namespace {
+
+constexpr MetricId kShown[] = {MetricId::kRmse, MetricId::kIae, MetricId::kIse, MetricId::kItae, MetricId::kOvershootPct,
+                               MetricId::kRiseTimeS, MetricId::kSettlingTimeS, MetricId::kSteadyStateError,
+                               MetricId::kControlEffort, MetricId::kConstraintViolations,
+                               MetricId::kConstraintViolationTimeS};
+
+nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+std::string cell(double x) {
+  if (std::isnan(x)) return "-";
+  char text[64];
+  std::snprintf(text, sizeof text, "%.6g", x);
+  return text;
+}
+
+}  // namespace
+
+ControllerSignature controller_signature(const Spec& spec) {
+  ControllerSignature s;
+  for (const InputVariable& v : spec.inputs) s.inputs.push_back({v.name, v.min, v.max});
+  for (const OutputVariable& v : spec.outputs) s.outputs.push_back({v.name, v.min, v.max});
+  return s;
+}
+
+LoopReport simulate_loop(const Spec& spec, const LoopDescription& loop, bool record_trace) {
+  LoopReport report;
+  report.spec_name = spec.name;
+  report.period_s = spec.control_period_s;
+  for (const InputVariable& v : spec.inputs) report.controller_inputs.push_back(v.name);
+  for (const OutputVariable& v : spec.outputs) report.controller_outputs.push_back(v.name);
+  const Engine engine(spec);
+  EngineState state = engine.initial_state();
+  const auto core = [&engine, &state](const double* x, double* v) { engine.evaluate(x, v, &state); };
+  report.flc.result = run_wired_loop(loop, spec.control_period_s, core, record_trace,
+                                     record_trace ? &report.flc.record : nullptr);
+  if (loop.pid) {
+    report.pid.emplace();
+    report.pid->result = run_pid_loop(loop, spec.control_period_s, record_trace);
+  }
+  return report;
+}
+
+nlohmann::json metrics_json(const RunMetrics& m, const LoopObjective& objective) {
+  nlohmann::json j = nlohmann::json::object();
+  for (MetricId id : kShown) {
+    if (id == MetricId::kConstraintViolations) j[metric_name(id)] = m.constraint_violations;
+    else j[metric_name(id)] = number_or_null(m.value(id));
+  }
+  j["risen"] = m.risen;
+  j["settled"] = m.settled;
+  j["samples"] = m.samples;
+  j["diverged"] = m.diverged;
+  j["divergence_time_s"] = number_or_null(m.divergence_time_s);
+  j["divergence_reason"] = m.diverged ? nlohmann::json(m.divergence_reason) : nlohmann::json(nullptr);
+  j["objective"] = objective.value(m);
+  return j;
+}
+
+nlohmann::json loop_report_json(const LoopDescription& loop, const LoopReport& report) {
+  nlohmann::json weights = nlohmann::json::object();
+  for (const auto& [id, w] : loop.objective.terms) weights[metric_name(id)] = w;
+  nlohmann::json run = nlohmann::json::object();
+  run["name"] = loop.name;
+  run["controller"] = "flc";
+  run.update(metrics_json(report.flc.result.metrics, loop.objective));
+  if (report.pid) run["pid"] = metrics_json(report.pid->result.metrics, loop.objective);
+  nlohmann::json j = nlohmann::json::object();
+  j["spec"] = report.spec_name;
+  j["loop"] = loop.name;
+  j["plant"] = plant_kind_name(loop.plant.kind);
+  j["control_period_s"] = report.period_s;
+  j["duration_s"] = loop.duration_s;
+  j["objective"] = weights;
+  j["runs"] = nlohmann::json::array({run});
+  return j;
+}
+
+std::string format_loop_report(const LoopDescription& loop, const LoopReport& report) {
+  const RunMetrics& f = report.flc.result.metrics;
+  std::string out = report.spec_name + " in loop " + loop.name + ": " + plant_kind_name(loop.plant.kind) + " plant, period " +
+                    format_number(report.period_s) + " s, " + format_number(loop.duration_s) + " s (" +
+                    std::to_string(sample_count(loop.duration_s, report.period_s)) + " samples)\n";
+  char line[160];
+  std::snprintf(line, sizeof line, "%-28s %14s%s\n", "metric", "FLC", report.pid ? "            PID" : "");
+  out += line;
+  const auto row = [&](const std::string& name, const std::string& a, const std::string& b) {
+    std::snprintf(line, sizeof line, "%-28s %14s%s%s\n", name.c_str(), a.c_str(), report.pid ? " " : "",
+                  report.pid ? (std::string(14 - std::min<size_t>(14, b.size()), ' ') + b).c_str() : "");
+    out += line;
+  };
+  for (MetricId id : kShown)
+    row(metric_name(id), cell(f.value(id)), report.pid ? cell(report.pid->result.metrics.value(id)) : "");
+  row("objective", cell(loop.objective.value(f)), report.pid ? cell(loop.objective.value(report.pid->result.metrics)) : "");
+  const auto notes = [&](const char* who, const RunMetrics& m) {
+    if (m.diverged) out += std::string(who) + ": diverged at t = " + format_number(m.divergence_time_s) + " s: " + m.divergence_reason + "\n";
+    else if (m.step_defined && !m.settled) out += std::string(who) + ": did not settle within the run\n";
+  };
+  notes("FLC", f);
+  if (report.pid) notes("PID", report.pid->result.metrics);
+  return out;
+}
+
+std::string loop_trace_csv(const LoopDescription& loop, const LoopReport& report, bool pid) {
+  const LoopRun& run = pid ? *report.pid : report.flc;
+  const Trace& trace = run.result.trace;
+  const PlantSignature names = loop.plant.signature();
+  std::string out;
+  for (const std::string& c : trace.column_names(names)) out += (out.empty() ? "" : ",") + c;
+  const size_t width = report.controller_inputs.size() + report.controller_outputs.size();
+  const bool controller_columns = !pid && !run.record.empty();
+  if (controller_columns) {
+    for (const std::string& n : report.controller_inputs) out += ",flc_" + n;
+    for (const std::string& n : report.controller_outputs) out += ",flc_" + n;
+  }
+  out += "\n";
+  char text[40];
+  const auto add = [&](double x, bool first = false) {
+    std::snprintf(text, sizeof text, "%s%.9g", first ? "" : ",", x);
+    out += text;
+  };
+  const int outputs = static_cast<int>(names.outputs.size()), inputs = static_cast<int>(names.inputs.size());
+  for (long k = 0; k < trace.rows(); ++k) {
+    add(trace.t_s(k), true);
+    add(trace.reference(k));
+    for (int i = 0; i < outputs; ++i) add(trace.output(k, i));
+    for (int i = 0; i < outputs; ++i) add(trace.measured(k, i));
+    for (int i = 0; i < inputs; ++i) add(trace.command(k, i));
+    for (int i = 0; i < inputs; ++i) add(trace.applied(k, i));
+    if (controller_columns && static_cast<size_t>(k + 1) * width <= run.record.size())
+      for (size_t c = 0; c < width; ++c) add(run.record[static_cast<size_t>(k) * width + c]);
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace flcgen::sim

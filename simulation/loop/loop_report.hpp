@@ -1,0 +1,48 @@
+// A fuzzy controller (a spec, through the float engine) simulated in a loop file's closed loop,
+// beside the loop's PID baseline when it has one: the figures `flcgen simulate SPEC --loop LOOP`
+// prints (text or JSON) and the trace it writes (CSV).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "loop/loop_file.hpp"
+#include "spec/spec.hpp"
+
+namespace flcgen::sim {
+
+// The spec's input and output names and ranges, the names a loop file wires.
+ControllerSignature controller_signature(const Spec& spec);
+
+struct LoopRun {
+  LoopResult result;
+  std::vector<double> record;  // per sample: the controller's inputs, then its outputs (with a trace)
+};
+
+struct LoopReport {
+  std::string spec_name;
+  std::vector<std::string> controller_inputs, controller_outputs;
+  double period_s = 0.0;
+  LoopRun flc;
+  std::optional<LoopRun> pid;
+};
+
+// The spec's float engine in the loop (with its state between periods, for lock_previous), and
+// the PID baseline when the loop file asks for it. Same arguments, same report, byte for byte.
+LoopReport simulate_loop(const Spec& spec, const LoopDescription& loop, bool record_trace);
+
+// The run's metrics and the loop's objective, snake_case (NaN as null).
+nlohmann::json metrics_json(const RunMetrics& metrics, const LoopObjective& objective);
+// {"spec", "loop", "plant", "control_period_s", "duration_s", "objective": {metric: weight},
+//  "runs": [{"name", "controller": "flc", <metrics>, "objective", "pid": {<metrics>, ...}}]}
+nlohmann::json loop_report_json(const LoopDescription& loop, const LoopReport& report);
+// A table of the FLC's figures beside the PID's.
+std::string format_loop_report(const LoopDescription& loop, const LoopReport& report);
+// t_s, reference, the plant's outputs (true and measured), commands and applied inputs, then the
+// controller's inputs and outputs (FLC only); %.9g.
+std::string loop_trace_csv(const LoopDescription& loop, const LoopReport& report, bool pid);
+
+}  // namespace flcgen::sim
