@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The examples beyond the paper (issue 12): each fuzzy controller spec under specs/examples/ that
-# has a loop file beside it (<name>.loop.yaml, docs/loops.md) is checked and simulated in its
+# The examples beyond the paper (issue 12): each fuzzy controller spec specs/examples/<name>.yaml
+# that has a loop file specs/examples/loops/<name>.yaml (docs/loops.md) is checked and simulated in its
 # closed loop, beside the loop's PID baseline; the figures go to standard output (the table) and
 # out/examples/<name>/ (JSON, and the traces as CSV). Run twice, it writes the same bytes.
 set -euo pipefail
@@ -8,10 +8,10 @@ cd "$(dirname "$0")/.."
 [[ "${FLCGEN_SKIP_BUILD:-0}" == 1 ]] || scripts/build.sh
 step() { printf '\n== %s\n' "$*"; }
 shopt -s nullglob
-loops=(specs/examples/*.loop.yaml)
-(( ${#loops[@]} > 0 )) || { echo "no loop files under specs/examples/" >&2; exit 1; }
+loops=(specs/examples/loops/*.yaml)
+(( ${#loops[@]} > 0 )) || { echo "no loop files under specs/examples/loops/" >&2; exit 1; }
 for loop in "${loops[@]}"; do
-  name=$(basename "$loop" .loop.yaml)
+  name=$(basename "$loop" .yaml)
   spec=specs/examples/$name.yaml
   out=out/examples/$name
   mkdir -p "$out"

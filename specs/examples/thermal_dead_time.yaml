@@ -6,9 +6,9 @@
 # bilinear between the peaks; the output is Sugeno with seven constants.
 #
 # The spec is plant-free: the scaling gains, the filter on the change of error and the actuator
-# limits are in the loop file (thermal_dead_time.loop.yaml), which wires it to a first-order
+# limits are in the loop file (loops/thermal_dead_time.yaml), which wires it to a first-order
 # process with dead time. Run it with
-#   flcgen simulate specs/examples/thermal_dead_time.yaml --loop specs/examples/thermal_dead_time.loop.yaml
+#   flcgen simulate specs/examples/thermal_dead_time.yaml --loop specs/examples/loops/thermal_dead_time.yaml
 flcgen: 1
 name: thermal_dead_time
 prefix: tdt

@@ -137,7 +137,7 @@ TEST(LoopWiring, FilteredChangeOfError) {
 TEST(LoopFile, FuzzyPiOnTheDeadTimeProcessReachesTheSetPoint) {
   const Spec spec = load_spec(kExamples + "thermal_dead_time.yaml");
   const LoopDescription loop =
-      load_loop_file(kExamples + "thermal_dead_time.loop.yaml", controller_signature(spec), spec.control_period_s);
+      load_loop_file(kExamples + "loops/thermal_dead_time.yaml", controller_signature(spec), spec.control_period_s);
   const LoopReport report = simulate_loop(spec, loop, false);
   const RunMetrics& flc = report.flc.result.metrics;
   ASSERT_FALSE(flc.diverged) << flc.divergence_reason;
