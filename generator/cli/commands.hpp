@@ -50,6 +50,7 @@ int run_simulate(const SimulateOptions& options);
 struct TuneOptions {
   std::string spec_path;
   std::vector<std::string> scenario_paths;
+  std::string loop_path;  // instead of scenarios: tune a loop file's gains (and its PID baseline)
   std::vector<std::string> validation_paths;
   std::string output_path;
   std::string report_path;  // empty: next to output_path, *.report.json

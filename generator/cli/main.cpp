@@ -132,7 +132,10 @@ int run_command_line(int argc, char** argv) {
   TuneOptions tune;
   CLI::App* tune_cmd = app.add_subcommand("tune", "Move membership breakpoints with NLopt to minimise tracking RMSE");
   tune_cmd->add_option("spec", tune.spec_path, "Controller spec (YAML) with a tuning: section")->required();
-  tune_cmd->add_option("--scenario", tune.scenario_paths, "Scenario to tune on (repeatable)")->required();
+  auto* tune_scenario = tune_cmd->add_option("--scenario", tune.scenario_paths, "Scenario to tune on (repeatable)");
+  auto* tune_loop = tune_cmd->add_option("--loop", tune.loop_path, "Loop file: tune its gains and its PID (docs/loops.md)");
+  tune_scenario->excludes(tune_loop);
+  tune_loop->excludes(tune_scenario);
   tune_cmd->add_option("--validation-scenario", tune.validation_paths, "Scenario reported but not tuned on (repeatable)");
   tune_cmd->add_option("-o,--output", tune.output_path, "Tuned spec (YAML)")->required();
   tune_cmd->add_option("--report", tune.report_path, "JSON report (default: beside the output, *.report.json)");

@@ -17,6 +17,8 @@
 #include "optimizer/tuned_spec_writer.hpp"
 #include "optimizer/tuner.hpp"
 #include "spec/spec_loader.hpp"
+#include "loop/loop_report.hpp"
+#include "loop/loop_tuning.hpp"
 
 namespace flcgen {
 namespace {
@@ -35,9 +37,55 @@ std::string report_path_for(const std::string& output_path) {
   return output_path + ".report.json";
 }
 
+// `tune SPEC --loop LOOP -o OUT`: the loop file's gains and its PID's, written as a tuned loop
+// file and a JSON report beside it, both or neither.
+int run_tune_loop(const TuneOptions& options) {
+  const Spec spec = load_spec(options.spec_path);
+  const sim::LoopDescription loop = sim::load_loop_file(options.loop_path, sim::controller_signature(spec), spec.control_period_s);
+  check_loop_length(options.loop_path, loop.duration_s, spec.control_period_s, options.max_steps);
+  OutputSet outputs;
+  outputs.add_input(options.spec_path);
+  outputs.add_input(options.loop_path);
+  const std::string report_path = options.report_path.empty() ? report_path_for(options.output_path) : options.report_path;
+  outputs.reserve_file(options.output_path);
+  outputs.reserve_file(report_path);
+  if (!options.plot_dir.empty()) throw std::invalid_argument("tune --loop: --plot is not supported yet");
+
+  sim::LoopTuneOptions tuner;
+  if (!options.algorithm.empty()) tuner.algorithm = options.algorithm;
+  if (options.max_evals > 0) tuner.max_evals = options.max_evals;
+  if (options.max_time_s >= 0) tuner.max_time_s = options.max_time_s;
+  if (options.seed_given) tuner.seed = options.seed;
+  tuner.stop_requested = &g_stop_requested;
+  std::signal(SIGINT, on_interrupt);
+  const sim::LoopTuneResult result = sim::tune_loop(spec, loop, tuner);
+  std::signal(SIGINT, SIG_DFL);
+
+  const nlohmann::json report = sim::tune_loop_json(result, tuner);
+  std::string banner = "Tuned by flcgen " FLCGEN_VERSION " from " + options.loop_path + " for " + options.spec_path +
+                       " (sha256 " + sha256_hex(read_file(options.loop_path)).substr(0, 16) + "...) with " +
+                       tuner.algorithm + ", seed " + std::to_string(tuner.seed) + ": FLC objective " +
+                       format_number(result.flc.objective_before) + " -> " + format_number(result.flc.objective_after);
+  if (result.pid)
+    banner += ",\nPID objective " + format_number(result.pid->objective_before) + " -> " +
+              format_number(result.pid->objective_after);
+  banner += ".";
+  outputs.add_file(options.output_path, sim::tuned_loop_text(options.loop_path, result, banner));
+  outputs.add_file(report_path, report.dump(2) + "\n");
+  outputs.commit();
+  if (options.json)
+    std::cout << report.dump(2) << "\n";
+  else
+    std::cout << sim::format_tune_loop_summary(result);
+  return 0;
+}
+
 }  // namespace
 
 int run_tune(const TuneOptions& options) {
+  if (!options.loop_path.empty()) return run_tune_loop(options);
+  if (options.scenario_paths.empty())
+    throw std::invalid_argument("tune: expected --scenario FILE (the robot's path) or --loop FILE (a closed loop of any plant)");
   Spec spec = load_spec(options.spec_path);
   if (!spec.tuning) throw SpecError({spec.source_path, 1, 1}, "the spec has no 'tuning' section: nothing is free to tune");
   TuningSection& tuning = *spec.tuning;

@@ -102,5 +102,34 @@ TEST(LoopCli, BadLoopFilesAreLocatedExitTwoAndWriteNothing) {
                          "any plant)\n");
 }
 
+TEST(LoopCli, TuneMovesTheGainsReproduciblyAndTheTunedLoopGivesTheReportedObjective) {
+  test_support::TempDir dir;
+  const std::string tune = "tune " + test_support::shell_quoted(kSpec) + " --loop " + test_support::shell_quoted(kLoop) +
+                           " --max-evals 120 --json";
+  const test_support::FlcgenRun one = test_support::run_flcgen(dir, tune + " -o one.yaml --threads 1");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const test_support::FlcgenRun two = test_support::run_flcgen(dir, tune + " -o two.yaml --threads 2");
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(one.out, two.out);
+  const std::string one_text = test_support::read_text(dir.file("one.yaml"));
+  EXPECT_EQ(one_text, test_support::read_text(dir.file("two.yaml")));
+  EXPECT_EQ(test_support::read_text(dir.file("one.report.json")), one.out);
+
+  const nlohmann::json report = nlohmann::json::parse(one.out);
+  const double flc_before = report.at("flc").at("objective").at("before"), flc_after = report.at("flc").at("objective").at("after");
+  const double pid_before = report.at("pid").at("objective").at("before"), pid_after = report.at("pid").at("objective").at("after");
+  EXPECT_LT(flc_after, flc_before);
+  EXPECT_LT(pid_after, pid_before);
+  EXPECT_LE(report.at("flc").at("evaluations").get<int>(), 120);
+
+  // The tuned loop file, simulated, gives the objectives the tuner reported, to the bit.
+  const test_support::FlcgenRun check = test_support::run_flcgen(
+      dir, "simulate " + test_support::shell_quoted(kSpec) + " --loop one.yaml --json");
+  ASSERT_EQ(check.exit_code, 0) << check.err;
+  const nlohmann::json run = nlohmann::json::parse(check.out).at("runs")[0];
+  EXPECT_EQ(run.at("objective").get<double>(), flc_after);
+  EXPECT_EQ(run.at("pid").at("objective").get<double>(), pid_after);
+}
+
 }  // namespace
 }  // namespace flcgen

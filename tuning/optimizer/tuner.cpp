@@ -24,8 +24,8 @@ bool is_global(const std::string& name) { return name.rfind("GN_", 0) == 0; }
 
 // Everything the NLopt callback needs; NLopt's C++ API passes it as void*.
 struct Search {
-  const ParameterCoding& coding;
-  const Objective& objective;
+  const TuningBox& box;
+  const std::function<double(const std::vector<double>&)>& objective;
   const TunerOptions& options;
   TunerResult& result;
   std::chrono::steady_clock::time_point deadline;
@@ -47,7 +47,7 @@ struct Search {
       throw nlopt::forced_stop();
     }
     --budget;
-    const double value = objective.evaluate(coding.decode(x)).value;
+    const double value = objective(x);
     ++result.evaluations;
     if (result.history.empty() || value < result.best_value) {
       result.best_value = value;
@@ -65,9 +65,9 @@ struct Search {
 
 void run_stage(Search& search, const std::string& name, const std::vector<double>& start, int evals,
                const std::string& local_name) {
-  const ParameterCoding& coding = search.coding;
-  nlopt::opt opt(algorithm_by_name(name), static_cast<unsigned>(coding.size()));
-  std::vector<double> lower = coding.lower_bounds(), upper = coding.upper_bounds();
+  const TuningBox& box = search.box;
+  nlopt::opt opt(algorithm_by_name(name), static_cast<unsigned>(box.lower.size()));
+  std::vector<double> lower = box.lower, upper = box.upper;
   if (name == "GN_MLSL_LDS") {
     // MLSL hands its local optimiser points that rounding can put an ulp outside the box, which
     // NLopt then rejects; a box wider by 1e-9 of each side absorbs that, and decode() clamps.
@@ -84,12 +84,11 @@ void run_stage(Search& search, const std::string& name, const std::vector<double
   if (!is_global(name)) {
     opt.set_xtol_rel(1e-6);
     std::vector<double> step;
-    for (size_t k = 0; k < coding.size(); ++k)
-      step.push_back(0.1 * (coding.parameters()[k].upper - coding.parameters()[k].lower));
+    for (size_t k = 0; k < box.lower.size(); ++k) step.push_back(0.1 * (box.upper[k] - box.lower[k]));
     opt.set_initial_step(step);
   }
   if (name == "GN_MLSL_LDS") {
-    nlopt::opt local(algorithm_by_name(local_name.empty() ? "LN_BOBYQA" : local_name), static_cast<unsigned>(coding.size()));
+    nlopt::opt local(algorithm_by_name(local_name.empty() ? "LN_BOBYQA" : local_name), static_cast<unsigned>(box.lower.size()));
     local.set_xtol_rel(1e-4);
     opt.set_local_optimizer(local);
   }
@@ -106,6 +105,12 @@ void run_stage(Search& search, const std::string& name, const std::vector<double
 }  // namespace
 
 TunerResult run_tuner(const ParameterCoding& coding, const Objective& objective, const TunerOptions& options) {
+  const TuningBox box{coding.lower_bounds(), coding.upper_bounds(), coding.initial()};
+  return run_tuner(box, [&](const std::vector<double>& x) { return objective.evaluate(coding.decode(x)).value; }, options);
+}
+
+TunerResult run_tuner(const TuningBox& box, const std::function<double(const std::vector<double>&)>& objective,
+                      const TunerOptions& options) {
   TunerResult result;
   nlopt::srand(options.seed);
   const size_t plus = options.algorithm.find('+');
@@ -113,12 +118,12 @@ TunerResult run_tuner(const ParameterCoding& coding, const Objective& objective,
   const std::string second = plus == std::string::npos ? "" : options.algorithm.substr(plus + 1);
 
   const auto start_time = std::chrono::steady_clock::now();
-  Search search{coding, objective, options, result, {}, options.max_time_s > 0, 0};
+  Search search{box, objective, options, result, {}, options.max_time_s > 0, 0};
   search.deadline = start_time + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                      std::chrono::duration<double>(options.max_time_s));
 
   // The spec as written is evaluation 1, so the result is never worse than the starting point.
-  const std::vector<double> initial = coding.initial();
+  const std::vector<double>& initial = box.initial;
   search.budget = 1;
   result.initial_value = search.evaluate(initial);
 

@@ -34,4 +34,12 @@ struct TunerResult {
 
 TunerResult run_tuner(const ParameterCoding& coding, const Objective& objective, const TunerOptions& options);
 
+// The same driver over any box-bounded objective (a loop file's gains: simulation/loop): the
+// sequence of points it tries depends only on the box, the values it is given and the options.
+struct TuningBox {
+  std::vector<double> lower, upper, initial;
+};
+TunerResult run_tuner(const TuningBox& box, const std::function<double(const std::vector<double>&)>& objective,
+                      const TunerOptions& options);
+
 }  // namespace flcgen

@@ -1,0 +1,182 @@
+#include "loop/loop_tuning.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include <yaml-cpp/yaml.h>
+
+#include "common/number_format.hpp"
+#include "fuzzy/engine.hpp"
+#include "loop/wired_controller.hpp"
+#include "optimizer/tuner.hpp"
+
+namespace flcgen::sim {
+namespace {
+
+double six_digits(double x) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.6g", x);
+  return std::strtod(text, nullptr);
+}
+
+struct Slot {
+  std::string name;
+  double* (*at)(LoopDescription&, size_t);
+  size_t index;
+};
+
+std::vector<Slot> flc_slots(const LoopDescription& loop, const Spec& spec) {
+  std::vector<Slot> slots;
+  for (size_t i = 0; i < loop.inputs.size(); ++i)
+    if (loop.inputs[i].gain != 0.0)
+      slots.push_back({spec.inputs[i].name + ".gain", [](LoopDescription& d, size_t k) { return &d.inputs[k].gain; }, i});
+  for (size_t j = 0; j < loop.outputs.size(); ++j)
+    if (loop.outputs[j].gain != 0.0)
+      slots.push_back({spec.outputs[j].name + ".gain", [](LoopDescription& d, size_t k) { return &d.outputs[k].gain; }, j});
+  return slots;
+}
+
+std::vector<Slot> pid_slots(const LoopDescription& loop) {
+  std::vector<Slot> slots;
+  const PidSettings& s = loop.pid->settings;
+  if (s.kp != 0.0) slots.push_back({"pid.kp", [](LoopDescription& d, size_t) { return &d.pid->settings.kp; }, 0});
+  if (s.ki != 0.0) slots.push_back({"pid.ki", [](LoopDescription& d, size_t) { return &d.pid->settings.ki; }, 0});
+  if (s.kd != 0.0) slots.push_back({"pid.kd", [](LoopDescription& d, size_t) { return &d.pid->settings.kd; }, 0});
+  return slots;
+}
+
+// Tunes the slots of `loop` in place with `run` giving a candidate's metrics.
+template <class Run>
+GainTuning tune_slots(LoopDescription& loop, const std::vector<Slot>& slots, const LoopTuneOptions& options, Run&& run) {
+  GainTuning t;
+  if (slots.empty()) {  // nothing to move: the loop as written
+    t.objective_before = t.objective_after = loop.objective.value(run(loop));
+    t.stopped_by = "nothing to tune";
+    return t;
+  }
+  TuningBox box;
+  std::vector<double> sign;
+  for (const Slot& s : slots) {
+    const double g = *s.at(loop, s.index);
+    t.names.push_back(s.name);
+    t.before.push_back(g);
+    sign.push_back(g < 0 ? -1.0 : 1.0);
+    const double center = std::log10(std::abs(g));
+    box.lower.push_back(center - options.decades);
+    box.upper.push_back(center + options.decades);
+    box.initial.push_back(center);
+  }
+  LoopDescription candidate = loop;
+  const auto apply = [&](LoopDescription& d, const std::vector<double>& x, bool first) {
+    for (size_t k = 0; k < slots.size(); ++k)
+      *slots[k].at(d, slots[k].index) = first ? t.before[k] : sign[k] * six_digits(std::pow(10.0, x[k]));
+  };
+  bool first = true;
+  TunerOptions tuner;
+  tuner.algorithm = options.algorithm;
+  tuner.max_evals = options.max_evals;
+  tuner.max_time_s = options.max_time_s;
+  tuner.seed = options.seed;
+  tuner.stop_requested = options.stop_requested;
+  const TunerResult result = run_tuner(
+      box,
+      [&](const std::vector<double>& x) {
+        apply(candidate, x, first);  // evaluation 1 is the loop file as written, exactly
+        first = false;
+        return candidate.objective.value(run(candidate));
+      },
+      tuner);
+  t.objective_before = result.initial_value;
+  t.objective_after = result.best_value;
+  t.evaluations = result.evaluations;
+  t.stopped_by = result.stopped_by;
+  if (result.best_x == box.initial) apply(loop, result.best_x, true);
+  else apply(loop, result.best_x, false);
+  for (const Slot& s : slots) t.after.push_back(*s.at(loop, s.index));
+  return t;
+}
+
+}  // namespace
+
+LoopTuneResult tune_loop(const Spec& spec, const LoopDescription& loop, const LoopTuneOptions& options) {
+  LoopTuneResult out;
+  out.tuned = loop;
+  const Engine engine(spec);
+  const double period = spec.control_period_s;
+  out.flc = tune_slots(out.tuned, flc_slots(loop, spec), options, [&](const LoopDescription& d) {
+    EngineState state = engine.initial_state();
+    return run_wired_loop(d, period, [&](const double* x, double* v) { engine.evaluate(x, v, &state); }, false)
+        .metrics;
+  });
+  if (loop.pid)
+    out.pid = tune_slots(out.tuned, pid_slots(loop), options,
+                         [&](const LoopDescription& d) { return run_pid_loop(d, period, false).metrics; });
+  return out;
+}
+
+std::string tuned_loop_text(const std::string& original_path, const LoopTuneResult& result, const std::string& banner) {
+  YAML::Node root = YAML::LoadFile(original_path);
+  const auto set = [](YAML::Node node, double value) { node = format_number(value); };
+  const auto write = [&](const GainTuning& t) {
+    for (size_t k = 0; k < t.names.size(); ++k) {
+      const std::string& name = t.names[k];
+      const size_t dot = name.rfind('.');
+      const std::string owner = name.substr(0, dot), key = name.substr(dot + 1);
+      if (owner == "pid") {
+        set(root["pid"][key], t.after[k]);
+      } else if (root["controller"]["inputs"][owner]) {
+        set(root["controller"]["inputs"][owner]["gain"], t.after[k]);
+      } else {
+        set(root["controller"]["outputs"][owner]["gain"], t.after[k]);
+      }
+    }
+  };
+  write(result.flc);
+  if (result.pid) write(*result.pid);
+  YAML::Emitter emitter;
+  emitter << root;
+  std::string text;
+  size_t start = 0;
+  while (start <= banner.size()) {
+    const size_t end = banner.find('\n', start);
+    text += "# " + banner.substr(start, end == std::string::npos ? std::string::npos : end - start) + "\n";
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return text + emitter.c_str() + "\n";
+}
+
+nlohmann::json tune_loop_json(const LoopTuneResult& result, const LoopTuneOptions& options) {
+  const auto one = [](const GainTuning& t) {
+    nlohmann::json gains = nlohmann::json::object();
+    for (size_t k = 0; k < t.names.size(); ++k) gains[t.names[k]] = {{"before", t.before[k]}, {"after", t.after[k]}};
+    return nlohmann::json{{"gains", gains},
+                          {"objective", {{"before", t.objective_before}, {"after", t.objective_after}}},
+                          {"evaluations", t.evaluations},
+                          {"stopped_by", t.stopped_by}};
+  };
+  nlohmann::json j = {{"loop", result.tuned.name}, {"algorithm", options.algorithm}, {"max_evals", options.max_evals},
+                      {"seed", options.seed},      {"decades", options.decades},     {"flc", one(result.flc)}};
+  if (result.pid) j["pid"] = one(*result.pid);
+  return j;
+}
+
+std::string format_tune_loop_summary(const LoopTuneResult& result) {
+  std::string out;
+  char line[200];
+  const auto one = [&](const char* who, const GainTuning& t) {
+    std::snprintf(line, sizeof line, "%s: objective %.6g -> %.6g (%d evaluations, %s)\n", who, t.objective_before,
+                  t.objective_after, t.evaluations, t.stopped_by.c_str());
+    out += line;
+    for (size_t k = 0; k < t.names.size(); ++k) {
+      std::snprintf(line, sizeof line, "  %-28s %12.6g -> %.6g\n", t.names[k].c_str(), t.before[k], t.after[k]);
+      out += line;
+    }
+  };
+  one("FLC", result.flc);
+  if (result.pid) one("PID", *result.pid);
+  return out;
+}
+
+}  // namespace flcgen::sim

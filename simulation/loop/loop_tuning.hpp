@@ -1,0 +1,56 @@
+// `flcgen tune SPEC --loop LOOP`: the loop file's scaling gains (every controller input's and
+// output's) moved by the project's NLopt driver (tuning/optimizer/tuner.hpp) to minimise the
+// loop's objective, and the PID baseline's kp, ki, kd tuned by the same driver on the same
+// objective with the same budget, so the two are compared on equal terms.
+//
+// Each nonzero gain g0 is coded as log10 |g| in [log10 |g0| - decades, log10 |g0| + decades],
+// its sign kept; a zero gain stays zero. Decoded gains are rounded to 6 significant digits, so the
+// loop file written holds exactly the gains evaluated. The runs are single-threaded and the
+// driver seeded, so the result does not depend on the thread count.
+#pragma once
+
+#include <atomic>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "loop/loop_file.hpp"
+#include "spec/spec.hpp"
+
+namespace flcgen::sim {
+
+struct LoopTuneOptions {
+  std::string algorithm = "GN_CRS2_LM+LN_BOBYQA";
+  int max_evals = 400;  // per controller (FLC, PID)
+  double max_time_s = 0.0;
+  unsigned seed = 1;
+  double decades = 1.0;
+  const std::atomic<bool>* stop_requested = nullptr;
+};
+
+struct GainTuning {
+  std::vector<std::string> names;  // "error.gain", "du.gain", "pid.kp"
+  std::vector<double> before, after;
+  double objective_before = 0.0, objective_after = 0.0;
+  int evaluations = 0;
+  std::string stopped_by;
+};
+
+struct LoopTuneResult {
+  LoopDescription tuned;
+  GainTuning flc;
+  std::optional<GainTuning> pid;
+};
+
+LoopTuneResult tune_loop(const Spec& spec, const LoopDescription& loop, const LoopTuneOptions& options);
+
+// The loop file at `original_path` with the tuned gains written in, behind a banner comment
+// (yaml-cpp re-emits the document: the original's comments are not kept).
+std::string tuned_loop_text(const std::string& original_path, const LoopTuneResult& result, const std::string& banner);
+
+nlohmann::json tune_loop_json(const LoopTuneResult& result, const LoopTuneOptions& options);
+std::string format_tune_loop_summary(const LoopTuneResult& result);
+
+}  // namespace flcgen::sim
