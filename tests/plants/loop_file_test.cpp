@@ -8,6 +8,7 @@
 
 #include "loop/loop_file.hpp"
 #include "loop/loop_report.hpp"
+#include "loop/loop_tuning.hpp"
 #include "loop/wired_controller.hpp"
 #include "plant_test_util.hpp"
 #include "spec/spec_loader.hpp"
@@ -156,6 +157,30 @@ TEST(LoopFile, FuzzyPiOnTheDeadTimeProcessReachesTheSetPoint) {
   // Same inputs, same figures, to the bit.
   const LoopReport again = simulate_loop(spec, loop, false);
   EXPECT_EQ(loop_report_json(loop, again).dump(2), loop_report_json(loop, report).dump(2));
+}
+
+TEST(LoopFile, FuzzyPiOnTheWaterTankAndTunedAgainstTheTunedPid) {
+  const Spec spec = load_spec(kExamples + "water_tank_level.yaml");
+  const LoopDescription loop =
+      load_loop_file(kExamples + "loops/water_tank_level.yaml", controller_signature(spec), spec.control_period_s);
+  const LoopReport report = simulate_loop(spec, loop, false);
+  const RunMetrics& flc = report.flc.result.metrics;
+  ASSERT_FALSE(flc.diverged) << flc.divergence_reason;
+  for (int i = 0; i < kMetricCount; ++i) EXPECT_TRUE(std::isfinite(flc.value(static_cast<MetricId>(i)))) << i;
+  EXPECT_LT(flc.steady_state_error, 0.01 * 0.6);  // under 1% of the 0.6 m step, with the leak
+  EXPECT_LT(flc.overshoot_pct, 10.0);
+  EXPECT_EQ(flc.constraint_violations, 0);
+
+  // The default budget on both: the nonlinear plant is where the fuzzy PI should win, and on this
+  // loop it does (objective 9.53 against 10.25 when this test was written).
+  const LoopTuneResult tuned = tune_loop(spec, loop, LoopTuneOptions{});
+  ASSERT_TRUE(tuned.pid.has_value());
+  EXPECT_LT(tuned.flc.objective_after, tuned.flc.objective_before);
+  EXPECT_LT(tuned.pid->objective_after, tuned.pid->objective_before);
+  EXPECT_LT(tuned.flc.objective_after, tuned.pid->objective_after);
+  const LoopReport after = simulate_loop(spec, tuned.tuned, false);
+  EXPECT_EQ(loop.objective.value(after.flc.result.metrics), tuned.flc.objective_after);
+  EXPECT_EQ(loop.objective.value(after.pid->result.metrics), tuned.pid->objective_after);
 }
 
 TEST(LoopFile, ErrorsAreLocated) {
