@@ -1,4 +1,5 @@
 #include <iostream>
+#include <optional>
 
 #include "cli/commands.hpp"
 #include "common/atomic_file.hpp"
@@ -66,9 +67,9 @@ int simulate_with(const SimulateOptions& options, const Spec& spec, const Scenar
 // loop's PID baseline. The trace files are written as one set: all of them or none.
 int run_simulate_loop(const SimulateOptions& options) {
   const Spec spec = load_spec(options.spec_path);
-  if (options.controller != "float")
-    throw std::invalid_argument("simulate --loop: only --controller float is supported yet (the fixed-point host model "
-                                "has no pre- and post-stages)");
+  if (options.controller == "fixed" && spec.outputs.size() != 1)
+    throw std::invalid_argument("simulate --loop --controller fixed: the fixed-point host model has one output; the spec has " +
+                                std::to_string(spec.outputs.size()));
   if (!options.plot_dir.empty()) throw std::invalid_argument("simulate --loop: --plot is not supported yet; use --csv");
   const sim::LoopDescription loop = sim::load_loop_file(options.loop_path, sim::controller_signature(spec), spec.control_period_s);
   check_loop_length(options.loop_path, loop.duration_s, spec.control_period_s, options.max_steps);
@@ -76,7 +77,17 @@ int run_simulate_loop(const SimulateOptions& options) {
   outputs.add_input(options.spec_path);
   outputs.add_input(options.loop_path);
   if (!options.csv_dir.empty()) outputs.stage_folder(options.csv_dir);
-  const sim::LoopReport report = sim::simulate_loop(spec, loop, !options.csv_dir.empty());
+  // --controller fixed: the fuzzy core in the firmware's arithmetic (its host model), the pre- and
+  // post-stages in double around it.
+  std::optional<ResolvedModel> model;
+  if (options.controller == "fixed") model = resolve_fixed_point(spec, sha256_hex(read_file(options.spec_path)));
+  std::optional<FixedSimulationController> fixed;
+  if (model) fixed.emplace(*model);
+  const sim::LoopReport report =
+      fixed ? sim::simulate_loop_with(
+                  spec, loop, !options.csv_dir.empty(), [&fixed](const double* x, double* v) { v[0] = (*fixed)(x); },
+                  "flc_fixed")
+            : sim::simulate_loop(spec, loop, !options.csv_dir.empty());
   if (!options.csv_dir.empty()) {
     outputs.add_file(options.csv_dir + "/" + loop.name + ".flc.csv", sim::loop_trace_csv(loop, report, false));
     if (report.pid) outputs.add_file(options.csv_dir + "/" + loop.name + ".pid.csv", sim::loop_trace_csv(loop, report, true));

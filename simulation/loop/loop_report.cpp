@@ -33,22 +33,30 @@ ControllerSignature controller_signature(const Spec& spec) {
   return s;
 }
 
-LoopReport simulate_loop(const Spec& spec, const LoopDescription& loop, bool record_trace) {
+namespace detail {
+
+LoopReport report_header(const Spec& spec) {
   LoopReport report;
   report.spec_name = spec.name;
   report.period_s = spec.control_period_s;
   for (const InputVariable& v : spec.inputs) report.controller_inputs.push_back(v.name);
   for (const OutputVariable& v : spec.outputs) report.controller_outputs.push_back(v.name);
+  return report;
+}
+
+void add_pid(LoopReport& report, const LoopDescription& loop, bool record_trace) {
+  if (!loop.pid) return;
+  report.pid.emplace();
+  report.pid->result = run_pid_loop(loop, report.period_s, record_trace);
+}
+
+}  // namespace detail
+
+LoopReport simulate_loop(const Spec& spec, const LoopDescription& loop, bool record_trace) {
   const Engine engine(spec);
   EngineState state = engine.initial_state();
-  const auto core = [&engine, &state](const double* x, double* v) { engine.evaluate(x, v, &state); };
-  report.flc.result = run_wired_loop(loop, spec.control_period_s, core, record_trace,
-                                     record_trace ? &report.flc.record : nullptr);
-  if (loop.pid) {
-    report.pid.emplace();
-    report.pid->result = run_pid_loop(loop, spec.control_period_s, record_trace);
-  }
-  return report;
+  return simulate_loop_with(
+      spec, loop, record_trace, [&engine, &state](const double* x, double* v) { engine.evaluate(x, v, &state); }, "flc");
 }
 
 nlohmann::json metrics_json(const RunMetrics& m, const LoopObjective& objective) {
@@ -72,7 +80,7 @@ nlohmann::json loop_report_json(const LoopDescription& loop, const LoopReport& r
   for (const auto& [id, w] : loop.objective.terms) weights[metric_name(id)] = w;
   nlohmann::json run = nlohmann::json::object();
   run["name"] = loop.name;
-  run["controller"] = "flc";
+  run["controller"] = report.controller;
   run.update(metrics_json(report.flc.result.metrics, loop.objective));
   if (report.pid) run["pid"] = metrics_json(report.pid->result.metrics, loop.objective);
   nlohmann::json j = nlohmann::json::object();
@@ -88,7 +96,7 @@ nlohmann::json loop_report_json(const LoopDescription& loop, const LoopReport& r
 
 std::string format_loop_report(const LoopDescription& loop, const LoopReport& report) {
   const RunMetrics& f = report.flc.result.metrics;
-  std::string out = report.spec_name + " in loop " + loop.name + ": " + plant_kind_name(loop.plant.kind) + " plant, period " +
+  std::string out = report.spec_name + (report.controller == "flc" ? "" : " (" + report.controller + ")") + " in loop " + loop.name + ": " + plant_kind_name(loop.plant.kind) + " plant, period " +
                     format_number(report.period_s) + " s, " + format_number(loop.duration_s) + " s (" +
                     std::to_string(sample_count(loop.duration_s, report.period_s)) + " samples)\n";
   char line[160];

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "loop/loop_file.hpp"
+#include "loop/wired_controller.hpp"
 #include "spec/spec.hpp"
 
 namespace flcgen::sim {
@@ -24,6 +25,7 @@ struct LoopRun {
 
 struct LoopReport {
   std::string spec_name;
+  std::string controller = "flc";  // "flc_fixed": the firmware's arithmetic (its host model)
   std::vector<std::string> controller_inputs, controller_outputs;
   double period_s = 0.0;
   LoopRun flc;
@@ -33,6 +35,11 @@ struct LoopReport {
 // The spec's float engine in the loop (with its state between periods, for lock_previous), and
 // the PID baseline when the loop file asks for it. Same arguments, same report, byte for byte.
 LoopReport simulate_loop(const Spec& spec, const LoopDescription& loop, bool record_trace);
+// The same with another core in the FLC's place (core(const double* inputs, double* outputs),
+// copied for the run), e.g. the fixed-point host model; `controller` names it in the report.
+template <class Core>
+LoopReport simulate_loop_with(const Spec& spec, const LoopDescription& loop, bool record_trace, Core core,
+                              const std::string& controller);
 
 // The run's metrics and the loop's objective, snake_case (NaN as null).
 nlohmann::json metrics_json(const RunMetrics& metrics, const LoopObjective& objective);
@@ -44,5 +51,21 @@ std::string format_loop_report(const LoopDescription& loop, const LoopReport& re
 // t_s, reference, the plant's outputs (true and measured), commands and applied inputs, then the
 // controller's inputs and outputs (FLC only); %.9g.
 std::string loop_trace_csv(const LoopDescription& loop, const LoopReport& report, bool pid);
+
+namespace detail {
+LoopReport report_header(const Spec& spec);
+void add_pid(LoopReport& report, const LoopDescription& loop, bool record_trace);
+}  // namespace detail
+
+template <class Core>
+LoopReport simulate_loop_with(const Spec& spec, const LoopDescription& loop, bool record_trace, Core core,
+                              const std::string& controller) {
+  LoopReport report = detail::report_header(spec);
+  report.controller = controller;
+  report.flc.result = run_wired_loop(loop, spec.control_period_s, std::move(core), record_trace,
+                                     record_trace ? &report.flc.record : nullptr);
+  detail::add_pid(report, loop, record_trace);
+  return report;
+}
 
 }  // namespace flcgen::sim

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -129,6 +130,30 @@ TEST(LoopCli, TuneMovesTheGainsReproduciblyAndTheTunedLoopGivesTheReportedObject
   const nlohmann::json run = nlohmann::json::parse(check.out).at("runs")[0];
   EXPECT_EQ(run.at("objective").get<double>(), flc_after);
   EXPECT_EQ(run.at("pid").at("objective").get<double>(), pid_after);
+}
+
+// The firmware's arithmetic (the host model) in the same loop. The fixed-point resolver still asks
+// for a robot section (its wheel speeds), so the spec gets one it does not use.
+TEST(LoopCli, FixedPointCoreInTheLoopStaysWithinOnePercentOfTheFloatEngine) {
+  test_support::TempDir dir;
+  const std::string spec = dir.write("thermal.yaml", test_support::read_text(kSpec) +
+                                                         "robot: {wheel_radius_m: 0.075, track_width_m: 0.4, "
+                                                         "wheel_speed_limit_radps: 30}\n");
+  const std::string common = "simulate thermal.yaml --loop " + test_support::shell_quoted(kLoop) + " --json";
+  const test_support::FlcgenRun fl = test_support::run_flcgen(dir, common);
+  const test_support::FlcgenRun fx = test_support::run_flcgen(dir, common + " --controller fixed");
+  ASSERT_EQ(fl.exit_code, 0) << fl.err;
+  ASSERT_EQ(fx.exit_code, 0) << fx.err;
+  const nlohmann::json a = nlohmann::json::parse(fl.out).at("runs")[0], b = nlohmann::json::parse(fx.out).at("runs")[0];
+  EXPECT_EQ(b.at("controller"), "flc_fixed");
+  EXPECT_EQ(b.at("diverged"), false);
+  for (const char* key : {"rmse", "iae", "ise", "itae", "overshoot_pct", "rise_time_s", "settling_time_s", "control_effort"}) {
+    const double x = a.at(key), y = b.at(key);
+    EXPECT_LE(std::abs(x - y), 0.01 * std::abs(x)) << key << ": float " << x << ", fixed " << y;
+  }
+  // The steady-state error differs by 0.002 K (9 % of 0.024 K): a floor of a tenth of the sensor's
+  // 0.0625 K quantum.
+  EXPECT_LE(std::abs(a.at("steady_state_error").get<double>() - b.at("steady_state_error").get<double>()), 0.00625);
 }
 
 }  // namespace
