@@ -1,4 +1,5 @@
 #include <iostream>
+#include <memory>
 #include <optional>
 
 #include "cli/commands.hpp"
@@ -81,13 +82,14 @@ int run_simulate_loop(const SimulateOptions& options) {
   // post-stages in double around it.
   std::optional<ResolvedModel> model;
   if (options.controller == "fixed") model = resolve_fixed_point(spec, sha256_hex(read_file(options.spec_path)));
-  std::optional<FixedSimulationController> fixed;
-  if (model) fixed.emplace(*model);
   const sim::LoopReport report =
-      fixed ? sim::simulate_loop_with(
-                  spec, loop, !options.csv_dir.empty(), [&fixed](const double* x, double* v) { v[0] = (*fixed)(x); },
+      model ? sim::simulate_loop_with(
+                  spec, loop, !options.csv_dir.empty(), options.threads,
+                  [&model] {
+                    return [fixed = std::make_shared<FixedSimulationController>(*model)](const double* x, double* v) { v[0] = (*fixed)(x); };
+                  },
                   "flc_fixed")
-            : sim::simulate_loop(spec, loop, !options.csv_dir.empty());
+            : sim::simulate_loop(spec, loop, !options.csv_dir.empty(), options.threads);
   if (!options.csv_dir.empty()) {
     outputs.add_file(options.csv_dir + "/" + loop.name + ".flc.csv", sim::loop_trace_csv(loop, report, false));
     if (report.pid) outputs.add_file(options.csv_dir + "/" + loop.name + ".pid.csv", sim::loop_trace_csv(loop, report, true));

@@ -170,7 +170,7 @@ LoopDescription load_loop_file(const std::string& path, const ControllerSignatur
 
 LoopDescription parse_loop(const YamlValue& root, const ControllerSignature& controller, double period_s) {
   const MapReader top(root, {"name", "description", "plant", "reference", "disturbances", "duration_s", "tracked_output",
-                             "seed", "controller", "pid", "objective", "metrics"});
+                             "seed", "variants", "controller", "pid", "objective", "metrics"});
   LoopDescription d;
   d.path = root.file();
   if (const auto v = top.optional("name")) {
@@ -197,6 +197,10 @@ LoopDescription parse_loop(const YamlValue& root, const ControllerSignature& con
     const int seed = v->as_integer();
     if (seed < 0) v->fail("expected a seed >= 0, got " + std::to_string(seed));
     d.seed = static_cast<std::uint64_t>(seed);
+  }
+  if (const auto v = top.optional("variants")) {
+    d.variants = v->as_integer();
+    if (d.variants < 0 || d.variants > 10000) v->fail("expected a number of variants from 0 to 10000, got " + std::to_string(d.variants));
   }
   if (const auto v = top.optional("metrics")) {
     const MapReader m(*v, {"settling_band", "rise_low", "rise_high", "steady_state_fraction"});

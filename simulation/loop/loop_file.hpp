@@ -81,6 +81,7 @@ struct LoopDescription {
   double duration_s = 0.0;
   int tracked_output = 0;
   std::uint64_t seed = 1;
+  int variants = 0;  // robustness trials: perturbed plants Variant::trial(seed, 1..variants)
   std::vector<InputWiring> inputs;    // one per controller input, in the signature's order
   std::vector<OutputWiring> outputs;  // one per controller output, in the signature's order
   LoopObjective objective;

@@ -1,5 +1,6 @@
 #include "loop/loop_report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -44,19 +45,25 @@ LoopReport report_header(const Spec& spec) {
   return report;
 }
 
-void add_pid(LoopReport& report, const LoopDescription& loop, bool record_trace) {
+void add_pid(LoopReport& report, const LoopDescription& loop, bool record_trace, int threads) {
   if (!loop.pid) return;
   report.pid.emplace();
   report.pid->result = run_pid_loop(loop, report.period_s, record_trace);
+  report.pid_variants.resize(static_cast<size_t>(loop.variants));
+  parallel_for(report.pid_variants.size(), threads, [&](size_t i) {
+    report.pid_variants[i] =
+        run_pid_loop(loop, report.period_s, false, Variant::trial(loop.seed, static_cast<int>(i) + 1)).metrics;
+  });
 }
 
 }  // namespace detail
 
-LoopReport simulate_loop(const Spec& spec, const LoopDescription& loop, bool record_trace) {
+LoopReport simulate_loop(const Spec& spec, const LoopDescription& loop, bool record_trace, int threads) {
   const Engine engine(spec);
-  EngineState state = engine.initial_state();
-  return simulate_loop_with(
-      spec, loop, record_trace, [&engine, &state](const double* x, double* v) { engine.evaluate(x, v, &state); }, "flc");
+  const auto make_core = [&engine] {
+    return [&engine, state = engine.initial_state()](const double* x, double* v) mutable { engine.evaluate(x, v, &state); };
+  };
+  return simulate_loop_with(spec, loop, record_trace, threads, make_core, "flc");
 }
 
 nlohmann::json metrics_json(const RunMetrics& m, const LoopObjective& objective) {
@@ -91,6 +98,30 @@ nlohmann::json loop_report_json(const LoopDescription& loop, const LoopReport& r
   j["duration_s"] = loop.duration_s;
   j["objective"] = weights;
   j["runs"] = nlohmann::json::array({run});
+  for (size_t i = 0; i < report.flc_variants.size(); ++i) {
+    nlohmann::json v = nlohmann::json::object();
+    v["name"] = loop.name + "/variant_" + std::to_string(i + 1);
+    v["controller"] = report.controller;
+    v.update(metrics_json(report.flc_variants[i], loop.objective));
+    if (report.pid) v["pid"] = metrics_json(report.pid_variants[i], loop.objective);
+    j["runs"].push_back(v);
+  }
+  if (!report.flc_variants.empty()) {
+    const auto summary = [&](const RunMetrics& nominal, const std::vector<RunMetrics>& variants) {
+      double sum = loop.objective.value(nominal), worst = sum;
+      long diverged = nominal.diverged ? 1 : 0;
+      for (const RunMetrics& m : variants) {
+        const double o = loop.objective.value(m);
+        sum += o;
+        worst = std::max(worst, o);
+        diverged += m.diverged ? 1 : 0;
+      }
+      return nlohmann::json{{"runs", variants.size() + 1}, {"objective_mean", sum / static_cast<double>(variants.size() + 1)},
+                            {"objective_worst", worst}, {"diverged", diverged}};
+    };
+    j["robustness"] = {{"flc", summary(report.flc.result.metrics, report.flc_variants)}};
+    if (report.pid) j["robustness"]["pid"] = summary(report.pid->result.metrics, report.pid_variants);
+  }
   return j;
 }
 
@@ -116,6 +147,22 @@ std::string format_loop_report(const LoopDescription& loop, const LoopReport& re
   };
   notes("FLC", f);
   if (report.pid) notes("PID", report.pid->result.metrics);
+  const auto robustness = [&](const char* who, const RunMetrics& nominal, const std::vector<RunMetrics>& variants) {
+    if (variants.empty()) return;
+    double sum = loop.objective.value(nominal), worst = sum;
+    int diverged = nominal.diverged ? 1 : 0;
+    for (const RunMetrics& m : variants) {
+      sum += loop.objective.value(m);
+      worst = std::max(worst, loop.objective.value(m));
+      diverged += m.diverged ? 1 : 0;
+    }
+    std::snprintf(line, sizeof line, "%s over the nominal plant and %zu variants: objective mean %s, worst %s, %d diverged\n",
+                  who, variants.size(), cell(sum / static_cast<double>(variants.size() + 1)).c_str(), cell(worst).c_str(),
+                  diverged);
+    out += line;
+  };
+  robustness("FLC", f, report.flc_variants);
+  if (report.pid) robustness("PID", report.pid->result.metrics, report.pid_variants);
   return out;
 }
 

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/parallel.hpp"
 #include "loop/loop_file.hpp"
 #include "loop/wired_controller.hpp"
 #include "spec/spec.hpp"
@@ -30,16 +31,21 @@ struct LoopReport {
   double period_s = 0.0;
   LoopRun flc;
   std::optional<LoopRun> pid;
+  // The loop's `variants` robustness trials, perturbed plants 1..N (metrics only).
+  std::vector<RunMetrics> flc_variants, pid_variants;
 };
 
 // The spec's float engine in the loop (with its state between periods, for lock_previous), and
-// the PID baseline when the loop file asks for it. Same arguments, same report, byte for byte.
-LoopReport simulate_loop(const Spec& spec, const LoopDescription& loop, bool record_trace);
-// The same with another core in the FLC's place (core(const double* inputs, double* outputs),
-// copied for the run), e.g. the fixed-point host model; `controller` names it in the report.
-template <class Core>
-LoopReport simulate_loop_with(const Spec& spec, const LoopDescription& loop, bool record_trace, Core core,
-                              const std::string& controller);
+// the PID baseline when the loop file asks for it, on the nominal plant and then on the loop's
+// variants (on up to `threads` threads, each variant in its own slot). Same arguments, same
+// report, byte for byte, whatever the thread count.
+LoopReport simulate_loop(const Spec& spec, const LoopDescription& loop, bool record_trace, int threads = 1);
+// The same with another core in the FLC's place: make_core() returns a fresh
+// core(const double* inputs, double* outputs) for each run, e.g. the fixed-point host model;
+// `controller` names it in the report.
+template <class MakeCore>
+LoopReport simulate_loop_with(const Spec& spec, const LoopDescription& loop, bool record_trace, int threads,
+                              const MakeCore& make_core, const std::string& controller);
 
 // The run's metrics and the loop's objective, snake_case (NaN as null).
 nlohmann::json metrics_json(const RunMetrics& metrics, const LoopObjective& objective);
@@ -54,17 +60,23 @@ std::string loop_trace_csv(const LoopDescription& loop, const LoopReport& report
 
 namespace detail {
 LoopReport report_header(const Spec& spec);
-void add_pid(LoopReport& report, const LoopDescription& loop, bool record_trace);
+void add_pid(LoopReport& report, const LoopDescription& loop, bool record_trace, int threads);
 }  // namespace detail
 
-template <class Core>
-LoopReport simulate_loop_with(const Spec& spec, const LoopDescription& loop, bool record_trace, Core core,
-                              const std::string& controller) {
+template <class MakeCore>
+LoopReport simulate_loop_with(const Spec& spec, const LoopDescription& loop, bool record_trace, int threads,
+                              const MakeCore& make_core, const std::string& controller) {
   LoopReport report = detail::report_header(spec);
   report.controller = controller;
-  report.flc.result = run_wired_loop(loop, spec.control_period_s, std::move(core), record_trace,
+  report.flc.result = run_wired_loop(loop, spec.control_period_s, make_core(), record_trace,
                                      record_trace ? &report.flc.record : nullptr);
-  detail::add_pid(report, loop, record_trace);
+  report.flc_variants.resize(static_cast<size_t>(loop.variants));
+  parallel_for(report.flc_variants.size(), threads, [&](size_t i) {
+    report.flc_variants[i] = run_wired_loop(loop, spec.control_period_s, make_core(), false, nullptr,
+                                            Variant::trial(loop.seed, static_cast<int>(i) + 1))
+                                 .metrics;
+  });
+  detail::add_pid(report, loop, record_trace, threads);
   return report;
 }
 

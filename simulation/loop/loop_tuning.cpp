@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "common/number_format.hpp"
+#include "common/parallel.hpp"
 #include "fuzzy/engine.hpp"
 #include "loop/wired_controller.hpp"
 #include "optimizer/tuner.hpp"
@@ -51,7 +52,7 @@ template <class Run>
 GainTuning tune_slots(LoopDescription& loop, const std::vector<Slot>& slots, const LoopTuneOptions& options, Run&& run) {
   GainTuning t;
   if (slots.empty()) {  // nothing to move: the loop as written
-    t.objective_before = t.objective_after = loop.objective.value(run(loop));
+    t.objective_before = t.objective_after = run(loop);
     t.stopped_by = "nothing to tune";
     return t;
   }
@@ -84,7 +85,7 @@ GainTuning tune_slots(LoopDescription& loop, const std::vector<Slot>& slots, con
       [&](const std::vector<double>& x) {
         apply(candidate, x, first);  // evaluation 1 is the loop file as written, exactly
         first = false;
-        return candidate.objective.value(run(candidate));
+        return run(candidate);
       },
       tuner);
   t.objective_before = result.initial_value;
@@ -104,14 +105,32 @@ LoopTuneResult tune_loop(const Spec& spec, const LoopDescription& loop, const Lo
   out.tuned = loop;
   const Engine engine(spec);
   const double period = spec.control_period_s;
+  // The objective of a candidate: its mean over the nominal plant and the loop's variants, each
+  // run in its own slot and summed in order, so the value does not depend on the thread count.
+  const auto over_variants = [&](const LoopDescription& d, auto&& run_one) {
+    std::vector<double> values(static_cast<size_t>(d.variants) + 1);
+    parallel_for(values.size(), options.threads, [&](size_t i) {
+      const Variant variant = i == 0 ? Variant{} : Variant::trial(d.seed, static_cast<int>(i));
+      values[i] = d.objective.value(run_one(d, variant));
+    });
+    double sum = 0.0;
+    for (double v : values) sum += v;
+    return sum / static_cast<double>(values.size());
+  };
   out.flc = tune_slots(out.tuned, flc_slots(loop, spec), options, [&](const LoopDescription& d) {
-    EngineState state = engine.initial_state();
-    return run_wired_loop(d, period, [&](const double* x, double* v) { engine.evaluate(x, v, &state); }, false)
-        .metrics;
+    return over_variants(d, [&](const LoopDescription& c, const Variant& variant) {
+      EngineState state = engine.initial_state();
+      return run_wired_loop(c, period, [&](const double* x, double* v) { engine.evaluate(x, v, &state); }, false, nullptr,
+                            variant)
+          .metrics;
+    });
   });
   if (loop.pid)
-    out.pid = tune_slots(out.tuned, pid_slots(loop), options,
-                         [&](const LoopDescription& d) { return run_pid_loop(d, period, false).metrics; });
+    out.pid = tune_slots(out.tuned, pid_slots(loop), options, [&](const LoopDescription& d) {
+      return over_variants(d, [&](const LoopDescription& c, const Variant& variant) {
+        return run_pid_loop(c, period, false, variant).metrics;
+      });
+    });
   return out;
 }
 

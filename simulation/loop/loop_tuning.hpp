@@ -5,8 +5,10 @@
 //
 // Each nonzero gain g0 is coded as log10 |g| in [log10 |g0| - decades, log10 |g0| + decades],
 // its sign kept; a zero gain stays zero. Decoded gains are rounded to 6 significant digits, so the
-// loop file written holds exactly the gains evaluated. The runs are single-threaded and the
-// driver seeded, so the result does not depend on the thread count.
+// loop file written holds exactly the gains evaluated. A candidate's objective is the mean of the
+// loop's objective over the nominal plant and the loop's `variants`, which run in parallel, each
+// in its own slot, summed in order; the driver is seeded: the result does not depend on the
+// thread count.
 #pragma once
 
 #include <atomic>
@@ -27,6 +29,7 @@ struct LoopTuneOptions {
   double max_time_s = 0.0;
   unsigned seed = 1;
   double decades = 1.0;
+  int threads = 1;  // the variants of one candidate run in parallel; the result is the same on any count
   const std::atomic<bool>* stop_requested = nullptr;
 };
 

@@ -11,6 +11,7 @@ LoopResult run_pid_loop(const LoopDescription& loop, double period_s, bool recor
   options.metrics = loop.metrics;
   options.record_trace = record_trace;
   options.seed = loop.seed;
+  options.variant = variant.index;
   DiscretePid pid(loop.pid->settings, period_s);
   pid.reset();
   InputVector command = InputVector::Zero(plant->input_count());

@@ -104,6 +104,7 @@ LoopResult run_wired_loop(const LoopDescription& loop, double period_s, Core cor
   options.metrics = loop.metrics;
   options.record_trace = record_trace;
   options.seed = loop.seed;
+  options.variant = variant.index;
   if (record) record->reserve(static_cast<size_t>(sample_count(loop.duration_s, period_s)) *
                               (loop.inputs.size() + loop.outputs.size()));
   WiredController<Core> controller(loop, plant->input_count(), period_s, std::move(core), record);

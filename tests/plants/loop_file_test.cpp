@@ -171,16 +171,28 @@ TEST(LoopFile, FuzzyPiOnTheWaterTankAndTunedAgainstTheTunedPid) {
   EXPECT_LT(flc.overshoot_pct, 10.0);
   EXPECT_EQ(flc.constraint_violations, 0);
 
-  // The default budget on both: the nonlinear plant is where the fuzzy PI should win, and on this
-  // loop it does (objective 9.53 against 10.25 when this test was written).
-  const LoopTuneResult tuned = tune_loop(spec, loop, LoopTuneOptions{});
+  ASSERT_EQ(report.flc_variants.size(), 10u);
+  for (const RunMetrics& m : report.flc_variants) EXPECT_FALSE(m.diverged) << m.divergence_reason;
+
+  // The default budget on both, on the mean objective over the nominal tank and its 10 variants:
+  // the nonlinear plant is where the fuzzy PI should win, and on this loop it does (mean 9.671
+  // against 10.381 when this test was written). Two threads, the same result as one.
+  LoopTuneOptions options;
+  options.threads = 2;
+  const LoopTuneResult tuned = tune_loop(spec, loop, options);
   ASSERT_TRUE(tuned.pid.has_value());
   EXPECT_LT(tuned.flc.objective_after, tuned.flc.objective_before);
   EXPECT_LT(tuned.pid->objective_after, tuned.pid->objective_before);
   EXPECT_LT(tuned.flc.objective_after, tuned.pid->objective_after);
-  const LoopReport after = simulate_loop(spec, tuned.tuned, false);
-  EXPECT_EQ(loop.objective.value(after.flc.result.metrics), tuned.flc.objective_after);
-  EXPECT_EQ(loop.objective.value(after.pid->result.metrics), tuned.pid->objective_after);
+  const LoopReport after = simulate_loop(spec, tuned.tuned, false, 2);
+  const auto mean = [&](const RunMetrics& nominal, const std::vector<RunMetrics>& variants) {
+    double sum = loop.objective.value(nominal);
+    for (const RunMetrics& m : variants) sum += loop.objective.value(m);
+    return sum / static_cast<double>(variants.size() + 1);
+  };
+  EXPECT_EQ(mean(after.flc.result.metrics, after.flc_variants), tuned.flc.objective_after);
+  EXPECT_EQ(mean(after.pid->result.metrics, after.pid_variants), tuned.pid->objective_after);
+  EXPECT_EQ(loop_report_json(tuned.tuned, after).dump(), loop_report_json(tuned.tuned, simulate_loop(spec, tuned.tuned, false, 1)).dump());
 }
 
 TEST(LoopFile, ErrorsAreLocated) {
@@ -213,7 +225,7 @@ TEST(LoopFile, ErrorsAreLocated) {
             "17:27: pid.anti_windup: expected one of clamping, back_calculation, none, got 'yes'");
   EXPECT_EQ(loop_error(std::string(kPlant) + wiring + "durations: 3\n"),
             "17:1: unknown key 'durations' (did you mean 'duration_s'?); expected one of name, description, plant, "
-            "reference, disturbances, duration_s, tracked_output, seed, controller, pid, objective, metrics");
+            "reference, disturbances, duration_s, tracked_output, seed, variants, controller, pid, objective, metrics");
   EXPECT_EQ(loop_error(testing_replace(kPlant, "duration_s: 1", "duration_s: 0.01") + wiring),
             "10:13: duration_s: the run is shorter than one control period (0.1 s); expected a longer duration");
   // A two-input plant: one input driven by nothing.

@@ -7,6 +7,7 @@
 # The PID baseline is a PI tuned by hand for the middle of that range.
 name: water_tank_level
 duration_s: 400
+variants: 10   # robustness trials: the outlet a drawn with its 5 % sigma, the sensor noise re-drawn
 plant:
   type: ode
   states: [h]
