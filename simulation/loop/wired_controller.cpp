@@ -4,7 +4,7 @@ namespace flcgen::sim {
 
 LoopResult run_pid_loop(const LoopDescription& loop, double period_s, bool record_trace, const Variant& variant) {
   if (!loop.pid) throw std::invalid_argument("the loop file has no `pid:` baseline");
-  const auto plant = instantiate(loop.plant, period_s, variant);
+  const auto plant = instantiate(loop.plant, period_s, variant.perturbed ? variant : Variant::nominal(loop.seed, variant.index));
   LoopOptions options;
   options.duration_s = loop.duration_s;
   options.tracked_output = loop.tracked_output;

@@ -93,11 +93,13 @@ class WiredController {
   double change_[kMaxPorts] = {}, pole_[kMaxPorts] = {}, held_[kMaxPorts] = {};
 };
 
-// One run of a loop with a controller core, on the nominal plant or a variant.
+// One run of a loop with a controller core, on the nominal plant (a variant that is not perturbed:
+// its seed is replaced by the loop's) or a perturbed variant.
 template <class Core>
 LoopResult run_wired_loop(const LoopDescription& loop, double period_s, Core core, bool record_trace,
                           std::vector<double>* record = nullptr, const Variant& variant = {}) {
-  const auto plant = instantiate(loop.plant, period_s, variant);
+  // The nominal plant's sensor noise follows the loop's seed too.
+  const auto plant = instantiate(loop.plant, period_s, variant.perturbed ? variant : Variant::nominal(loop.seed, variant.index));
   LoopOptions options;
   options.duration_s = loop.duration_s;
   options.tracked_output = loop.tracked_output;
