@@ -195,6 +195,23 @@ TEST(LoopFile, FuzzyPiOnTheWaterTankAndTunedAgainstTheTunedPid) {
   EXPECT_EQ(loop_report_json(tuned.tuned, after).dump(), loop_report_json(tuned.tuned, simulate_loop(spec, tuned.tuned, false, 1)).dump());
 }
 
+TEST(LoopFile, FuzzyPiOnTheDcMotor) {
+  const Spec spec = load_spec(kExamples + "dc_motor_speed.yaml");
+  const LoopDescription loop =
+      load_loop_file(kExamples + "loops/dc_motor_speed.yaml", controller_signature(spec), spec.control_period_s);
+  const LoopReport report = simulate_loop(spec, loop, false, 2);
+  const RunMetrics& flc = report.flc.result.metrics;
+  ASSERT_FALSE(flc.diverged) << flc.divergence_reason;
+  EXPECT_EQ(flc.samples, 400);
+  EXPECT_LT(flc.steady_state_error, 0.01 * 0.5);  // under 1% of the 0.5 rad/s step, after the load
+  EXPECT_LT(flc.overshoot_pct, 15.0);
+  EXPECT_TRUE(flc.settled);
+  for (const RunMetrics& m : report.flc_variants) {
+    EXPECT_FALSE(m.diverged) << m.divergence_reason;
+    EXPECT_LT(m.steady_state_error, 0.01 * 0.5);
+  }
+}
+
 TEST(LoopFile, ErrorsAreLocated) {
   const std::string wiring = R"(controller:
   inputs:
