@@ -51,6 +51,7 @@ struct TuneOptions {
   std::string spec_path;
   std::vector<std::string> scenario_paths;
   std::string loop_path;  // instead of scenarios: tune a loop file's gains (and its PID baseline)
+  std::string spec_output_path;  // --loop with a spec that has a tuning: section; empty: beside the output
   std::vector<std::string> validation_paths;
   std::string output_path;
   std::string report_path;  // empty: next to output_path, *.report.json

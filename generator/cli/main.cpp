@@ -134,6 +134,9 @@ int run_command_line(int argc, char** argv) {
   tune_cmd->add_option("spec", tune.spec_path, "Controller spec (YAML) with a tuning: section")->required();
   auto* tune_scenario = tune_cmd->add_option("--scenario", tune.scenario_paths, "Scenario to tune on (repeatable)");
   auto* tune_loop = tune_cmd->add_option("--loop", tune.loop_path, "Loop file: tune its gains and its PID (docs/loops.md)");
+  tune_cmd->add_option("--spec-output", tune.spec_output_path,
+                       "--loop: the tuned spec, when its tuning: section frees breakpoints (default: beside -o, *.spec.yaml)")
+      ->needs(tune_loop);
   tune_scenario->excludes(tune_loop);
   tune_loop->excludes(tune_scenario);
   tune_cmd->add_option("--validation-scenario", tune.validation_paths, "Scenario reported but not tuned on (repeatable)");

@@ -49,6 +49,17 @@ int run_tune_loop(const TuneOptions& options) {
   const std::string report_path = options.report_path.empty() ? report_path_for(options.output_path) : options.report_path;
   outputs.reserve_file(options.output_path);
   outputs.reserve_file(report_path);
+  std::string spec_output;
+  if (spec.tuning) {
+    spec_output = options.spec_output_path;
+    if (spec_output.empty()) {
+      const std::string base = report_path_for(options.output_path);
+      spec_output = base.substr(0, base.size() - std::string(".report.json").size()) + ".spec.yaml";
+    }
+    outputs.reserve_file(spec_output);
+  } else if (!options.spec_output_path.empty()) {
+    throw SpecError({spec.source_path, 1, 1}, "--spec-output: the spec has no 'tuning' section, so only the loop's gains are tuned");
+  }
   if (!options.plot_dir.empty()) throw std::invalid_argument("tune --loop: --plot is not supported yet");
 
   sim::LoopTuneOptions tuner;
@@ -73,11 +84,17 @@ int run_tune_loop(const TuneOptions& options) {
   banner += ".";
   outputs.add_file(options.output_path, sim::tuned_loop_text(options.loop_path, result, banner));
   outputs.add_file(report_path, report.dump(2) + "\n");
+  if (result.tuned_spec) {
+    validate_spec(*result.tuned_spec);  // by construction; a failure here is a bug, not a bad spec
+    outputs.add_file(spec_output, write_tuned_spec(read_file(options.spec_path), spec, *result.tuned_spec,
+                                                   banner + "\nOnly the tuned numbers differ from the original; its "
+                                                            "comments below describe the original values."));
+  }
   outputs.commit();
   if (options.json)
     std::cout << report.dump(2) << "\n";
   else
-    std::cout << sim::format_tune_loop_summary(result);
+    std::cout << sim::format_tune_loop_summary(result) << (result.tuned_spec ? "tuned spec: " + spec_output + "\n" : "");
   return 0;
 }
 

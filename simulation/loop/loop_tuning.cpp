@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 
 #include <yaml-cpp/yaml.h>
 
@@ -10,6 +11,7 @@
 #include "common/parallel.hpp"
 #include "fuzzy/engine.hpp"
 #include "loop/wired_controller.hpp"
+#include "optimizer/parameter_coding.hpp"
 #include "optimizer/tuner.hpp"
 
 namespace flcgen::sim {
@@ -47,12 +49,16 @@ std::vector<Slot> pid_slots(const LoopDescription& loop) {
   return slots;
 }
 
-// Tunes the slots of `loop` in place with `run` giving a candidate's metrics.
+// Tunes the slots of `loop` in place, and the `extra` coordinates (a spec's breakpoints and
+// constants) after them, with run(candidate, extra x, first) giving a candidate's objective;
+// `first` is the loop (and spec) as written. Returns the best extra coordinates in *best_extra.
 template <class Run>
-GainTuning tune_slots(LoopDescription& loop, const std::vector<Slot>& slots, const LoopTuneOptions& options, Run&& run) {
+GainTuning tune_slots(LoopDescription& loop, const std::vector<Slot>& slots, const LoopTuneOptions& options, Run&& run,
+                      const TuningBox& extra = {}, const std::vector<std::string>& extra_names = {},
+                      std::vector<double>* best_extra = nullptr) {
   GainTuning t;
-  if (slots.empty()) {  // nothing to move: the loop as written
-    t.objective_before = t.objective_after = run(loop);
+  if (slots.empty() && extra.initial.empty()) {  // nothing to move: the loop as written
+    t.objective_before = t.objective_after = run(loop, extra.initial, true);
     t.stopped_by = "nothing to tune";
     return t;
   }
@@ -68,6 +74,10 @@ GainTuning tune_slots(LoopDescription& loop, const std::vector<Slot>& slots, con
     box.upper.push_back(center + options.decades);
     box.initial.push_back(center);
   }
+  const size_t gains = slots.size();
+  box.lower.insert(box.lower.end(), extra.lower.begin(), extra.lower.end());
+  box.upper.insert(box.upper.end(), extra.upper.begin(), extra.upper.end());
+  box.initial.insert(box.initial.end(), extra.initial.begin(), extra.initial.end());
   LoopDescription candidate = loop;
   const auto apply = [&](LoopDescription& d, const std::vector<double>& x, bool first) {
     for (size_t k = 0; k < slots.size(); ++k)
@@ -84,8 +94,9 @@ GainTuning tune_slots(LoopDescription& loop, const std::vector<Slot>& slots, con
       box,
       [&](const std::vector<double>& x) {
         apply(candidate, x, first);  // evaluation 1 is the loop file as written, exactly
+        const bool was_first = first;
         first = false;
-        return run(candidate);
+        return run(candidate, std::vector<double>(x.begin() + static_cast<long>(gains), x.end()), was_first);
       },
       tuner);
   t.objective_before = result.initial_value;
@@ -95,6 +106,12 @@ GainTuning tune_slots(LoopDescription& loop, const std::vector<Slot>& slots, con
   if (result.best_x == box.initial) apply(loop, result.best_x, true);
   else apply(loop, result.best_x, false);
   for (const Slot& s : slots) t.after.push_back(*s.at(loop, s.index));
+  for (size_t k = 0; k < extra_names.size(); ++k) {
+    t.names.push_back(extra_names[k]);
+    t.before.push_back(extra.initial[k]);
+    t.after.push_back(result.best_x[gains + k]);
+  }
+  if (best_extra) best_extra->assign(result.best_x.begin() + static_cast<long>(gains), result.best_x.end());
   return t;
 }
 
@@ -117,16 +134,33 @@ LoopTuneResult tune_loop(const Spec& spec, const LoopDescription& loop, const Lo
     for (double v : values) sum += v;
     return sum / static_cast<double>(values.size());
   };
-  out.flc = tune_slots(out.tuned, flc_slots(loop, spec), options, [&](const LoopDescription& d) {
+  // With a `tuning:` section the spec's breakpoints and output constants move too, as that
+  // section allows (its robot objective is not used): decoded at the search resolution, so the
+  // spec written is the one evaluated.
+  std::optional<ParameterCoding> coding;
+  TuningBox extra;
+  std::vector<std::string> extra_names;
+  if (spec.tuning) {
+    coding.emplace(spec);
+    extra = {coding->lower_bounds(), coding->upper_bounds(), coding->initial()};
+    for (const ParameterInfo& p : coding->parameters()) extra_names.push_back("spec." + p.name);
+  }
+  std::vector<double> best_extra;
+  const auto flc_run = [&](const LoopDescription& d, const std::vector<double>& x, bool first) {
+    std::optional<Engine> decoded;
+    if (coding && !first) decoded.emplace(coding->decode(x));
+    const Engine& core = decoded ? *decoded : engine;
     return over_variants(d, [&](const LoopDescription& c, const Variant& variant) {
-      EngineState state = engine.initial_state();
-      return run_wired_loop(c, period, [&](const double* x, double* v) { engine.evaluate(x, v, &state); }, false, nullptr,
+      EngineState state = core.initial_state();
+      return run_wired_loop(c, period, [&](const double* in, double* v) { core.evaluate(in, v, &state); }, false, nullptr,
                             variant)
           .metrics;
     });
-  });
+  };
+  out.flc = tune_slots(out.tuned, flc_slots(loop, spec), options, flc_run, extra, extra_names, &best_extra);
+  if (coding) out.tuned_spec = best_extra == extra.initial ? spec : coding->decode(best_extra);
   if (loop.pid)
-    out.pid = tune_slots(out.tuned, pid_slots(loop), options, [&](const LoopDescription& d) {
+    out.pid = tune_slots(out.tuned, pid_slots(loop), options, [&](const LoopDescription& d, const std::vector<double>&, bool) {
       return over_variants(d, [&](const LoopDescription& c, const Variant& variant) {
         return run_pid_loop(c, period, false, variant).metrics;
       });
@@ -140,6 +174,7 @@ std::string tuned_loop_text(const std::string& original_path, const LoopTuneResu
   const auto write = [&](const GainTuning& t) {
     for (size_t k = 0; k < t.names.size(); ++k) {
       const std::string& name = t.names[k];
+      if (name.rfind("spec.", 0) == 0) continue;  // the spec's coded parameters: in the tuned spec
       const size_t dot = name.rfind('.');
       const std::string owner = name.substr(0, dot), key = name.substr(dot + 1);
       if (owner == "pid") {

@@ -9,6 +9,10 @@
 // loop's objective over the nominal plant and the loop's `variants`, which run in parallel, each
 // in its own slot, summed in order; the driver is seeded: the result does not depend on the
 // thread count.
+//
+// When the spec has a `tuning:` section, its breakpoints and output constants move as well, within
+// what that section allows (tuning/optimizer/parameter_coding.hpp; the section's robot objective
+// is not used), in the same search as the gains.
 #pragma once
 
 #include <atomic>
@@ -34,7 +38,7 @@ struct LoopTuneOptions {
 };
 
 struct GainTuning {
-  std::vector<std::string> names;  // "error.gain", "du.gain", "pid.kp"
+  std::vector<std::string> names;  // "error.gain", "du.gain", "pid.kp", then "spec.<coded parameter>"
   std::vector<double> before, after;
   double objective_before = 0.0, objective_after = 0.0;
   int evaluations = 0;
@@ -43,6 +47,7 @@ struct GainTuning {
 
 struct LoopTuneResult {
   LoopDescription tuned;
+  std::optional<Spec> tuned_spec;  // when the spec has a `tuning:` section: its breakpoints and constants moved
   GainTuning flc;
   std::optional<GainTuning> pid;
 };

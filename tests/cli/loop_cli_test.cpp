@@ -132,6 +132,31 @@ TEST(LoopCli, TuneMovesTheGainsReproduciblyAndTheTunedLoopGivesTheReportedObject
   EXPECT_EQ(run.at("pid").at("objective").get<double>(), pid_after);
 }
 
+// A spec with a tuning: section: its breakpoints and constants move with the gains, and the tuned
+// spec with the tuned loop gives the reported objective, the same on 1 and 2 threads.
+TEST(LoopCli, TuneMovesTheSpecsBreakpointsWhenItsTuningSectionFreesThem) {
+  test_support::TempDir dir;
+  dir.write("thermal.yaml", test_support::read_text(kSpec) +
+                                "tuning:\n  breakpoints:\n    error: {symmetric: true}\n"
+                                "    change_of_error: {symmetric: true}\n  output: {symmetric: true}\n");
+  const std::string tune = "tune thermal.yaml --loop " + test_support::shell_quoted(kLoop) + " --max-evals 80 --json";
+  const test_support::FlcgenRun one = test_support::run_flcgen(dir, tune + " -o one.yaml --threads 1");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const test_support::FlcgenRun two = test_support::run_flcgen(dir, tune + " -o two.yaml --threads 2 --spec-output two_spec.yaml");
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(one.out, two.out);
+  const std::string tuned_spec = test_support::read_text(dir.file("one.spec.yaml"));
+  EXPECT_EQ(tuned_spec, test_support::read_text(dir.file("two_spec.yaml")));
+  EXPECT_NE(tuned_spec, test_support::read_text(dir.file("thermal.yaml")));
+  const nlohmann::json report = nlohmann::json::parse(one.out);
+  EXPECT_TRUE(report.at("flc").at("gains").contains("spec.error.gap[1]")) << one.out;
+  const double after = report.at("flc").at("objective").at("after");
+  EXPECT_LT(after, report.at("flc").at("objective").at("before").get<double>());
+  const test_support::FlcgenRun check = test_support::run_flcgen(dir, "simulate one.spec.yaml --loop one.yaml --json");
+  ASSERT_EQ(check.exit_code, 0) << check.err;
+  EXPECT_EQ(nlohmann::json::parse(check.out).at("runs")[0].at("objective").get<double>(), after);
+}
+
 // The firmware's arithmetic (the host model) in the same loop. The fixed-point resolver still asks
 // for a robot section (its wheel speeds), so the spec gets one it does not use.
 TEST(LoopCli, FixedPointCoreInTheLoopStaysWithinOnePercentOfTheFloatEngine) {
