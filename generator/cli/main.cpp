@@ -110,7 +110,10 @@ int run_command_line(int argc, char** argv) {
   SimulateOptions simulate;
   CLI::App* sim_cmd = app.add_subcommand("simulate", "Closed-loop simulation; prints the paper's Table 3 layout");
   sim_cmd->add_option("spec", simulate.spec_path, "Controller spec (YAML)")->required();
-  sim_cmd->add_option("--scenario", simulate.scenario_path, "Scenario (YAML)")->required();
+  auto* sim_scenario = sim_cmd->add_option("--scenario", simulate.scenario_path, "Scenario (YAML): the robot's path");
+  auto* sim_loop = sim_cmd->add_option("--loop", simulate.loop_path, "Loop file (YAML): any plant, wired to the spec (docs/loops.md)");
+  sim_scenario->excludes(sim_loop);
+  sim_loop->excludes(sim_scenario);
   sim_cmd->add_option("--speeds", simulate.speeds_mps, "Reference speeds in m/s")->delimiter(',');
   sim_cmd->add_option("--plant", simulate.plant, "ideal or realistic")->check(CLI::IsMember({"ideal", "realistic"}));
   sim_cmd->add_option("--trials", simulate.trials, "Seeded trials per speed (default 1, or 30 for realistic)")
@@ -129,7 +132,13 @@ int run_command_line(int argc, char** argv) {
   TuneOptions tune;
   CLI::App* tune_cmd = app.add_subcommand("tune", "Move membership breakpoints with NLopt to minimise tracking RMSE");
   tune_cmd->add_option("spec", tune.spec_path, "Controller spec (YAML) with a tuning: section")->required();
-  tune_cmd->add_option("--scenario", tune.scenario_paths, "Scenario to tune on (repeatable)")->required();
+  auto* tune_scenario = tune_cmd->add_option("--scenario", tune.scenario_paths, "Scenario to tune on (repeatable)");
+  auto* tune_loop = tune_cmd->add_option("--loop", tune.loop_path, "Loop file: tune its gains and its PID (docs/loops.md)");
+  tune_cmd->add_option("--spec-output", tune.spec_output_path,
+                       "--loop: the tuned spec, when its tuning: section frees breakpoints (default: beside -o, *.spec.yaml)")
+      ->needs(tune_loop);
+  tune_scenario->excludes(tune_loop);
+  tune_loop->excludes(tune_scenario);
   tune_cmd->add_option("--validation-scenario", tune.validation_paths, "Scenario reported but not tuned on (repeatable)");
   tune_cmd->add_option("-o,--output", tune.output_path, "Tuned spec (YAML)")->required();
   tune_cmd->add_option("--report", tune.report_path, "JSON report (default: beside the output, *.report.json)");
