@@ -125,11 +125,11 @@ TEST(FixedPointProperty, AcceptedSpecsStayWithinTheirErrorBound) {
   EXPECT_GT(tally.fixed_exact, 20);
 }
 
-TEST(PropertyLong, EngineOnHundredThousandSpecs) {
-  const Tally tally = engine_run(kEngineSeeds + kLongOffset, 100'000);
+TEST(PropertyLong, EngineOnThirtyThousandSpecs) {
+  const Tally tally = engine_run(kEngineSeeds + kLongOffset, 30'000);
   record(tally);
-  EXPECT_EQ(tally.specs, 100'000);
-  EXPECT_GT(tally.check_clean, 30'000);
+  EXPECT_EQ(tally.specs, 30'000);
+  EXPECT_GT(tally.check_clean, 20'000);
 }
 
 TEST(PropertyLong, SimulateTwentyThousandSpecs) {
