@@ -587,8 +587,12 @@ std::pair<std::vector<Hedge>, std::string> hedged_term(const std::string& text, 
     if (!hedge) value.fail("unknown hedge " + quoted(parts[k]) + "; expected one of " + hedge_words());
     hedges.push_back(*hedge);
   }
-  if (parts.size() > 1 && parts.back() == "any") return {{Hedge::kAny}, ""};
-  if (parts.size() == 1 && parts[0] == "any") return {{Hedge::kAny}, ""};
+  // `any` stands for the term: "not any" is the hedge not over any (0 whatever the input), as in
+  // a `when:` expression.
+  if (parts.back() == "any") {
+    hedges.push_back(Hedge::kAny);
+    return {hedges, ""};
+  }
   return {hedges, parts.back()};
 }
 
@@ -747,7 +751,7 @@ std::vector<Rule> parse_rule_list(const Spec& spec, const YamlValue& value) {
         p.variable = variable.index;
         p.hedges = hedges;
         p.where = term_value.where();
-        if (!(hedges.size() == 1 && hedges[0] == Hedge::kAny)) {
+        if (hedges.empty() || hedges.back() != Hedge::kAny) {
           if (variable.on_output)
             p.term = find_output_term(spec.outputs[static_cast<size_t>(variable.index)], term_value, term_name);
           else

@@ -328,3 +328,34 @@ TEST(EnginePaper, DensePathAndRulePathAgree) {
 
 }  // namespace
 }  // namespace flcgen
+
+namespace flcgen {
+namespace {
+
+// `x: not any` in an `if:` map is the hedge not over any, 0 whatever x, as in a `when:`
+// expression; it read as `any` (the hedges before `any` were dropped), so the rule fired
+// everywhere.
+TEST(EngineHedges, NotAnyInAnIfMapIsTheWhenExpressionsNotAny) {
+  TempDir dir;
+  const std::string if_map = R"(  list:
+    - if: {x: LO, y: LO}
+      then: A
+    - if: {x: HI, y: not any}
+      then: D)";
+  const std::string when = R"(  list:
+    - if: {x: LO, y: LO}
+      then: A
+    - when: "x is HI and y is not any"
+      then: D)";
+  const Engine from_map(load_small(dir, "product", if_map));
+  TempDir other;
+  const Engine from_when(load_small(other, "product", when));
+  for (double x : {0.0, 0.3, 1.0})
+    for (double y : {0.0, 0.6, 1.0}) EXPECT_EQ(from_map.evaluate(x, y), from_when.evaluate(x, y)) << x << ", " << y;
+  // Only the LO LO rule fires: at x = 1 no rule does, and the output is its default.
+  EXPECT_EQ(from_map.evaluate(1.0, 0.0), 0.25);
+  EXPECT_EQ(from_map.evaluate(0.3, 0.0), 0.0);
+}
+
+}  // namespace
+}  // namespace flcgen
