@@ -1,20 +1,22 @@
 // What every fuzz target shares: the input as text, the one way to report a finding, and a
-// bit-for-bit comparison of two specs for the round-trip targets.
+// comparison of two specs, through their YAML, for the round-trip targets.
 //
 // A reader's documented answer to bad input is a SpecError (file:line:col, exit 2); the targets
 // catch that and nothing else, so any other exception escapes to libFuzzer and counts as a crash,
 // as do sanitizer reports (the tree is built with -fno-sanitize-recover=all).
 #pragma once
 
-#include <bit>
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "fuzzy/engine.hpp"
+#include "interop/interop.hpp"
 #include "spec/spec.hpp"
 
 namespace flcgen::fuzz {
@@ -58,78 +60,21 @@ inline void evaluate_everywhere(const Spec& spec) {
   }
 }
 
-inline bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
-
-// The first difference between two specs in the fields the interop formats carry (those that
-// tests/interop's expect_same_spec compares), numbers bit for bit; empty when there is none.
+// The first difference between two specs in what the interop formats carry, as the spec's own
+// YAML writes them (every field of the model, numbers with all their digits), comments left out;
+// empty when there is none.
 inline std::string spec_difference(const Spec& a, const Spec& b) {
-  const auto number = [](double v) {
-    char text[40];
-    std::snprintf(text, sizeof text, "%.17g", v);
-    return std::string(text);
+  const auto lines = [](const Spec& spec) {
+    std::vector<std::string> kept;
+    std::istringstream in(interop::spec_to_yaml(spec));
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("#", 0) != 0) kept.push_back(line);
+    return kept;
   };
-  const auto numbers = [&](const std::string& what, double p, double q) {
-    return same_bits(p, q) ? std::string() : what + ": " + number(p) + " vs " + number(q);
-  };
-  const auto terms = [&](const std::string& what, const Term& p, const Term& q) -> std::string {
-    if (p.name != q.name) return what + " name: " + p.name + " vs " + q.name;
-    if (p.shape != q.shape) return what + " " + p.name + " shape: " + shape_name(p.shape) + " vs " + shape_name(q.shape);
-    for (int k = 0; k < p.point_count(); ++k)
-      if (std::string d = numbers(what + " " + p.name + " point " + std::to_string(k), p.points[k], q.points[k]); !d.empty())
-        return d;
-    return "";
-  };
-  if (a.name != b.name) return "name: " + a.name + " vs " + b.name;
-  if (a.inputs.size() != b.inputs.size()) return "input count";
-  for (std::size_t i = 0; i < a.inputs.size(); ++i) {
-    const InputVariable &x = a.inputs[i], &y = b.inputs[i];
-    if (x.name != y.name) return "input name: " + x.name + " vs " + y.name;
-    if (x.role != y.role) return "input " + x.name + " role";
-    if (std::string d = numbers("input " + x.name + " min", x.min, y.min); !d.empty()) return d;
-    if (std::string d = numbers("input " + x.name + " max", x.max, y.max); !d.empty()) return d;
-    if (x.terms.size() != y.terms.size()) return "input " + x.name + " term count";
-    for (std::size_t t = 0; t < x.terms.size(); ++t)
-      if (std::string d = terms("input " + x.name + " term", x.terms[t], y.terms[t]); !d.empty()) return d;
-  }
-  const OutputVariable &p = a.output, &q = b.output;
-  if (p.name != q.name) return "output name: " + p.name + " vs " + q.name;
-  if (p.kind != q.kind) return std::string("output kind: ") + output_kind_name(p.kind) + " vs " + output_kind_name(q.kind);
-  if (std::string d = numbers("output min", p.min, q.min); !d.empty()) return d;
-  if (std::string d = numbers("output max", p.max, q.max); !d.empty()) return d;
-  if (std::string d = numbers("output default", p.default_value, q.default_value); !d.empty()) return d;
-  if (p.terms.size() != q.terms.size()) return "output term count";
-  for (std::size_t t = 0; t < p.terms.size(); ++t) {
-    const OutputTerm &u = p.terms[t], &v = q.terms[t];
-    if (u.name != v.name) return "output term name: " + u.name + " vs " + v.name;
-    if (p.kind != OutputKind::kMamdani)
-      if (std::string d = numbers("output term " + u.name, u.value, v.value); !d.empty()) return d;
-    if (p.kind == OutputKind::kLinear) {
-      if (u.coefficients.size() != v.coefficients.size()) return "output term " + u.name + " coefficient count";
-      for (std::size_t c = 0; c < u.coefficients.size(); ++c)
-        if (std::string d = numbers("output term " + u.name + " coefficient " + std::to_string(c), u.coefficients[c],
-                                    v.coefficients[c]);
-            !d.empty())
-          return d;
-    }
-    if (p.kind == OutputKind::kMamdani)
-      if (std::string d = terms("output set", u.set, v.set); !d.empty()) return d;
-  }
-  const Inference &m = a.inference, &n = b.inference;
-  if (m.and_operator != n.and_operator) return "and operator";
-  if (m.or_operator != n.or_operator) return "or operator";
-  if (m.defuzzifier != n.defuzzifier) return "defuzzifier";
-  if (a.is_mamdani()) {
-    if (m.implication != n.implication) return "implication";
-    if (m.aggregation != n.aggregation) return "aggregation";
-    if (m.resolution != n.resolution) return "resolution";
-    if (m.sampling != n.sampling) return "sampling";
-  }
-  if (a.rules.size() != b.rules.size()) return "rule count";
-  for (std::size_t r = 0; r < a.rules.size(); ++r) {
-    if (a.rules[r].antecedent != b.rules[r].antecedent) return "rule " + std::to_string(r) + " antecedent";
-    if (a.rules[r].consequent != b.rules[r].consequent) return "rule " + std::to_string(r) + " consequent";
-    if (a.rules[r].connective != b.rules[r].connective) return "rule " + std::to_string(r) + " connective";
-  }
+  const std::vector<std::string> p = lines(a), q = lines(b);
+  for (std::size_t k = 0; k < std::min(p.size(), q.size()); ++k)
+    if (p[k] != q[k]) return "line " + std::to_string(k + 1) + ": '" + p[k] + "' vs '" + q[k] + "'";
+  if (p.size() != q.size()) return "line count " + std::to_string(p.size()) + " vs " + std::to_string(q.size());
   return "";
 }
 

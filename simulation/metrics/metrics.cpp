@@ -54,8 +54,7 @@ MetricsAccumulator::MetricsAccumulator(const MetricOptions& options, double peri
     : options_(options),
       period_s_(period_s),
       final_reference_(final_reference),
-      step_time_s_(options.step_time_s),
-      planned_(planned_samples) {
+      step_time_s_(options.step_time_s) {
   const long window = std::max(1L, std::lround(options.steady_state_fraction * static_cast<double>(planned_samples)));
   steady_state_start_ = std::max(0L, planned_samples - window);
 }

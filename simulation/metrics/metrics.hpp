@@ -114,7 +114,7 @@ class MetricsAccumulator {
 
   MetricOptions options_;
   double period_s_, final_reference_, step_time_s_;
-  long planned_, steady_state_start_;
+  long steady_state_start_;
   long samples_ = 0, violations_ = 0, steady_count_ = 0;
   double sum_abs_ = 0, sum_sq_ = 0, sum_t_abs_ = 0, effort_ = 0, steady_sum_ = 0;
   double previous_command_[kMaxInputs] = {};
