@@ -23,4 +23,5 @@ flcgen_add_fuzzer(fuzz_roundtrip_fis)
 flcgen_add_fuzzer(fuzz_roundtrip_fll)
 flcgen_add_fuzzer(fuzz_roundtrip_fcl)
 # read_points_text lives with the eval command, outside flcgen_core.
-flcgen_add_fuzzer(fuzz_points_csv ${PROJECT_SOURCE_DIR}/generator/cli/eval_command.cpp)
+flcgen_add_fuzzer(fuzz_points_csv ${PROJECT_SOURCE_DIR}/generator/cli/eval_command.cpp
+                  ${PROJECT_SOURCE_DIR}/generator/cli/limits.cpp)
