@@ -314,9 +314,9 @@ std::vector<std::array<float, 4>> grid_over(const Spec& spec, int steps) {
 
 // omega and the wheel speeds in double, from flcgen::Engine and the kinematics of the spec.
 std::array<double, 3> reference(const Spec& spec, const Engine& engine, const std::array<float, 4>& p) {
-  const double x[2] = {p[0], p[1]};
+  const double x[2] = {static_cast<double>(p[0]), static_cast<double>(p[1])};
   const double omega = std::clamp(engine.evaluate(x), spec.outputs[0].min, spec.outputs[0].max);
-  const double v = p[static_cast<size_t>(spec.input_with_role(InputRole::kVelocity))];
+  const double v = static_cast<double>(p[static_cast<size_t>(spec.input_with_role(InputRole::kVelocity))]);
   const double turn = omega * spec.robot->track_width_m / (2 * spec.robot->wheel_radius_m);
   const double limit = spec.robot->wheel_speed_limit_radps;
   return {omega, std::clamp(v / spec.robot->wheel_radius_m - turn, -limit, limit),
