@@ -11,8 +11,8 @@
 
 namespace flcgen::sim {
 
-// splitmix64's finaliser over (seed, index): neighbouring indices give unrelated seeds. The same
-// function as tuning/simulator's mix_seed, so a trial there and a variant here agree.
+// splitmix64's finaliser over (seed, index): neighbouring indices give unrelated seeds. tuning/simulator
+// uses it too, so a trial there and a variant here agree.
 inline std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t index) {
   std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + index + 0x632BE59BD9B4E019ull;
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -35,8 +35,8 @@ inline std::uint64_t stream_seed(std::uint64_t seed, int variant, Stream stream,
 }
 
 // Standard normal deviates by Box-Muller on mt19937_64 (std::normal_distribution's algorithm is
-// left to the library, which would make seeded runs differ between standard libraries). The
-// same generator as tuning/simulator's NormalNoise, draw for draw.
+// left to the library, which would make seeded runs differ between standard libraries). tuning/simulator
+// draws its noise from it too.
 class NormalNoise {
  public:
   explicit NormalNoise(std::uint64_t seed = 0) : engine_(seed) {}

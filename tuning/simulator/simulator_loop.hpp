@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <array>
 
+#include "common/random.hpp"
+
 namespace flcgen {
 namespace detail {
 
@@ -42,30 +44,10 @@ struct ErrorAccumulator {
   }
 };
 
-// Gaussian noise from a fully specified generator (std::normal_distribution's algorithm is left
-// to the library, which would make seeded runs differ between standard libraries).
-class NormalNoise {
- public:
-  explicit NormalNoise(std::uint64_t seed) : engine_(seed) {}
-  double operator()(double sigma) {
-    if (sigma == 0.0) return 0.0;
-    if (has_spare_) {
-      has_spare_ = false;
-      return sigma * spare_;
-    }
-    const double u1 = uniform_open(), u2 = uniform_open();
-    const double r = std::sqrt(-2.0 * std::log(u1)), angle = 6.283185307179586 * u2;
-    spare_ = r * std::sin(angle);
-    has_spare_ = true;
-    return sigma * r * std::cos(angle);
-  }
-
- private:
-  double uniform_open() { return (static_cast<double>(engine_() >> 11) + 0.5) * 0x1.0p-53; }
-  std::mt19937_64 engine_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
-};
+// The noise and the seed mixing of the plant library (simulation/common/random.hpp), so a trial
+// here and a variant there draw the same numbers.
+using sim::mix_seed;
+using sim::NormalNoise;
 
 // wrap_angle(radians), that is std::remainder(radians, 2 pi), bit for bit, without the library
 // call when |radians| < 1.25 * 2 pi, where the heading error almost always is (the unwrapped
@@ -81,13 +63,6 @@ inline double wrap_angle_fast(double radians) {
     return radians > 0.0 ? reduced : -reduced;
   }
   return wrap_angle(radians);  // larger angles, NaN and infinities
-}
-
-inline std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t trial) {
-  std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + trial + 0x632BE59BD9B4E019ull;  // splitmix64
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
 }
 
 inline WheelSpeeds saturate(WheelSpeeds w, double limit) {
