@@ -32,8 +32,11 @@ void build_harness(const ResolvedModel& model, const std::string& sources_dir, b
   c_command.insert(c_command.end(), flags.begin(), flags.end());
   c_command.insert(c_command.end(), {"-c", model.prefix + "_flc.c", "-o", "flc_host.o"});
   run_checked(c_command, sources_dir);
+  // The harness and the model header at -O3 for the host's own CPU: the model then costs a third
+  // of the C step, and the exhaustive run stays within a minute on two cores.
   std::vector<std::string> cxx_command = {host_cxx_compiler(), "-std=c++17", "-O3", "-march=native", "-Wall", "-Wextra",
                                           "-Werror", "-pthread", "verify_host.cpp", "flc_host.o", "-o", "verify_host"};
+  // Only the C under test is instrumented; the harness is linked with the sanitizer runtimes.
   if (sanitizers) cxx_command.insert(cxx_command.end() - 2, sanitize.begin(), sanitize.end());
   run_checked(cxx_command, sources_dir);
 }
@@ -99,23 +102,7 @@ HostCheckResult run_host_exhaustive(const ResolvedModel& model, const std::strin
   write_file_atomically(sources_dir + "/verify_host.cpp", harness);
 
   HostCheckResult result;
-  std::vector<std::string> flags = strict_c_flags();
-  const std::vector<std::string> sanitize = {"-fsanitize=undefined,address", "-fno-sanitize-recover=all",
-                                             "-fno-omit-frame-pointer"};
-  if (sanitizers) flags.insert(flags.end(), sanitize.begin(), sanitize.end());
-  flags.push_back("-O2");
-  for (const std::string& flag : flags) result.compile_flags += (result.compile_flags.empty() ? "" : " ") + flag;
-  std::vector<std::string> c_command = {host_c_compiler()};
-  c_command.insert(c_command.end(), flags.begin(), flags.end());
-  c_command.insert(c_command.end(), {"-c", model.prefix + "_flc.c", "-o", "flc_host.o"});
-  run_checked(c_command, sources_dir);
-  // The harness and the model header at -O3 for the host's own CPU: the model then costs a third
-  // of the C step, and the exhaustive run stays within a minute on two cores.
-  std::vector<std::string> cxx_command = {host_cxx_compiler(), "-std=c++17", "-O3", "-march=native", "-Wall", "-Wextra",
-                                          "-Werror", "-pthread", "verify_host.cpp", "flc_host.o", "-o", "verify_host"};
-  // Only the C under test is instrumented; the harness is linked with the sanitizer runtimes.
-  if (sanitizers) cxx_command.insert(cxx_command.end() - 2, sanitize.begin(), sanitize.end());
-  run_checked(cxx_command, sources_dir);
+  build_harness(model, sources_dir, sanitizers, result);
 
   const auto start = std::chrono::steady_clock::now();
   const verify::CommandResult run =
